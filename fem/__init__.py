@@ -97,6 +97,11 @@ class SweepResult:
     wall_time, cpu_time : float
         Total of the solves [s].
     dofs : int
+        Largest number of degrees of freedom of the meshes used.
+    meshes : int
+        Number of meshes built (groups of positions).
+    smooth : tuple of ContactResult or None
+        The smooth-surface solves on the same meshes (``smooth_offset=True``).
     """
 
     positions: np.ndarray
@@ -107,6 +112,8 @@ class SweepResult:
     wall_time: float
     cpu_time: float
     dofs: int
+    meshes: int = 1
+    smooth: tuple | None = field(default=None, repr=False)
 
 
 def _check_common(scene, method, symmetry, geometry, mode=None):
@@ -248,6 +255,43 @@ def build_model(
     )
 
 
+def _solve_one(m, mode, xc, load, approach, history, lift, scene, load_rtol):
+    """One solve of a sweep: constant load with the predicted approach, or imposed approach."""
+    if mode == "approach":
+        return m.solve_approach(approach, xc)
+    guess = _predict(history, xc, lift, scene.with_load(load).approach)
+    return m.solve_load(
+        load,
+        xc,
+        approach_guess=guess,
+        stiffness_guess=history[-1][3] if history else None,
+        load_rtol=load_rtol,
+    )
+
+
+def _rank() -> int:
+    from mpi4py import MPI
+
+    return MPI.COMM_WORLD.rank
+
+
+def _predict(history, xc: float, lift: float, hertz_approach: float) -> float:
+    """Approach guess [m] at ``xc`` from the previous positions of the group.
+
+    delta = lift + e, with e the elastic part; e is extrapolated linearly from the last
+    two positions (held from the last one, or the Hertz approach for the first).
+    """
+    if not history:
+        return hertz_approach + lift
+    x1, d1, h1 = history[-1][:3]
+    e1 = d1 - h1
+    if len(history) >= 2:
+        x0, d0, h0 = history[-2][:3]
+        if x1 != x0:
+            e1 = e1 + (e1 - (d0 - h0)) * (xc - x1) / (x1 - x0)
+    return lift + e1
+
+
 def _lift(surface, xc: float, scene: Scene) -> float:
     """Height [m] at which the wheel at x_c first touches the rigid surface."""
     a = scene.semi_length
@@ -267,9 +311,20 @@ def sweep(
     lateral=None,
     progress: bool = True,
     model=None,
+    group_span: float = 0.5,
+    load_rtol: float = 1e-6,
+    smooth_offset: bool = False,
     **options,
 ):
-    """Solve at several wheel positions on one mesh, warm-starting each from the last.
+    """Solve at several wheel positions, reusing each mesh and the previous solution.
+
+    Consecutive positions within ``group_span`` contact semi-lengths of the first of their
+    group share one mesh (refined over the group only), its compiled forms and the
+    previous solution as the starting guess; a lone position gets the smallest model its
+    symmetry allows (a quarter model on a crest or trough). At constant load the approach
+    of each position is predicted from the previous ones (the lift of the wheel on the
+    local surface plus the extrapolated elastic part) and the load balance starts from the
+    previous position's measured contact stiffness.
 
     Parameters
     ----------
@@ -285,7 +340,19 @@ def sweep(
     progress : bool
         Show a tqdm bar on stderr (rank 0).
     model : ContactModel or None
-        Reuse a model built by :func:`build_model` for these positions.
+        Reuse a model built by :func:`build_model` for these positions (one group).
+    group_span : float
+        Largest spread of positions sharing a mesh, in contact semi-lengths a, > 0.
+    load_rtol : float
+        Relative load error [-] at which the load balance stops, in [1e-12, 1e-2]
+        (constant load only). The approach error is about load_rtol P0 / K, i.e.
+        0.03 nm at 1e-6 and delta0 = 40 um.
+    smooth_offset : bool
+        Also solve the smooth surface on the same mesh at each position and report the
+        rough answer relative to it: delta - delta_smooth + delta_Hertz at constant
+        load, F - F_smooth + P_Hertz at imposed approach. The discretisation error of the
+        smooth contact (about 1e-3 of delta0 at resolution 4) then cancels, which the
+        small-amplitude cosines of Fig. 6 need (q of a few nm); doubles the cost.
     **options
         :func:`build_model` keywords (module docstring).
 
@@ -303,63 +370,99 @@ def sweep(
     x, r, lateral, pos = _check_profile(scene, x, r, lateral, positions)
     load = scene.load if load is None else v.positive("load", load)
     approach = scene.approach if approach is None else v.positive("approach", approach)
-    t0 = time.perf_counter()
-    built = model is None
-    if built:
-        model = build_model(
-            scene,
-            x,
-            r,
-            positions=pos,
-            lateral=lateral,
-            approach=approach if mode == "approach" else None,
-            **options,
-        )
-    setup = time.perf_counter() - t0
+    load_rtol = v.in_range("load_rtol", load_rtol, 1e-12, 1e-2)
+    a = scene.semi_length
+    if model is not None:
+        groups = [np.arange(pos.size)]
+    else:
+        span = v.positive("group_span", group_span) * a
+        groups, start = [], 0
+        for i in range(1, pos.size + 1):
+            if i == pos.size or abs(pos[i] - pos[start]) > span * (1 + 1e-9):
+                groups.append(np.arange(start, i))
+                start = i
     from tqdm import tqdm
 
-    results = []
-    wall = cpu = 0.0
-    surface = model.surface
-    prev_d = prev_h = None
+    results: list = [None] * pos.size
+    smooth: list = [None] * pos.size
+    if smooth_offset and options.get("geometry", "flat") != "flat":
+        raise ValueError("smooth_offset=True needs geometry='flat'")
+    wall = cpu = setup = 0.0
+    dofs = 0
     bar = tqdm(
-        pos,
+        total=pos.size,
         desc=f"fem sweep ({mode})",
         unit="pos",
         file=sys.stderr,
-        disable=not progress or model.comm.rank != 0,
+        disable=not progress or (model.comm.rank if model is not None else _rank()) != 0,
     )
     try:
-        for xc in bar:
-            xc = float(xc)
-            if mode == "load":
-                # the wheel rests on the local surface: start from delta_Hertz + lift
-                h = _lift(surface, xc, scene)
-                if prev_d is None:
-                    guess = scene.with_load(load).approach + h
-                else:
-                    guess = prev_d + (h - prev_h)
-                res = model.solve_load(load, xc, approach_guess=guess)
-                prev_d, prev_h = res.approach, h
-            else:
-                res = model.solve_approach(approach, xc)
-            results.append(res)
-            wall += res.wall_time
-            cpu += res.cpu_time
-            bar.set_postfix(F=f"{res.force:.4g}", delta=f"{res.approach:.4g}")
+        for idx in groups:
+            t0 = time.perf_counter()
+            built = model is None
+            m = model
+            if built:
+                m = build_model(
+                    scene,
+                    x,
+                    r,
+                    positions=pos[idx],
+                    lateral=lateral,
+                    approach=approach if mode == "approach" else None,
+                    **options,
+                )
+            setup += time.perf_counter() - t0
+            dofs = max(dofs, m.dofs)
+            try:
+                history: list[tuple] = []  # (x_c, delta, lift, stiffness) of rough solves
+                smooth_hist: list[tuple] = []  # the same for the smooth solves
+                for i in idx:
+                    xc = float(pos[i])
+                    h = _lift(m.surface, xc, scene) if mode == "load" else 0.0
+                    if smooth_offset:
+                        m.use_roughness(False)
+                        s_res = _solve_one(
+                            m, mode, xc, load, approach, smooth_hist, 0.0, scene, load_rtol
+                        )
+                        m.use_roughness(True)
+                        smooth[i] = s_res
+                        smooth_hist.append((xc, s_res.approach, 0.0, s_res.stiffness))
+                        # the rough solve starts from the smooth one, lifted
+                        hint = [(xc, s_res.approach, 0.0, s_res.stiffness)]
+                        res = _solve_one(m, mode, xc, load, approach, hint, h, scene, load_rtol)
+                    else:
+                        res = _solve_one(m, mode, xc, load, approach, history, h, scene, load_rtol)
+                    history.append((xc, res.approach, h, res.stiffness))
+                    results[i] = res
+                    for rr in (res, smooth[i]):
+                        if rr is not None:
+                            wall += rr.wall_time
+                            cpu += rr.cpu_time
+                    bar.update()
+                    bar.set_postfix(F=f"{res.force:.4g}", delta=f"{res.approach:.4g}")
+            finally:
+                if built:  # collective clean-up of the PETSc objects (every rank gets here)
+                    m.close()
     finally:
         bar.close()
-        if built:  # collective clean-up of the PETSc objects (every rank gets here)
-            model.close()
+    force = np.array([q.force for q in results])
+    delta = np.array([q.approach for q in results])
+    if smooth_offset:  # remove the discretisation's own smooth error (module docstring)
+        if mode == "load":
+            delta = delta - np.array([q.approach for q in smooth]) + scene.with_load(load).approach
+        else:
+            force = force - np.array([q.force for q in smooth]) + scene.with_approach(approach).load
     return SweepResult(
         positions=pos,
-        force=np.array([q.force for q in results]),
-        approach=np.array([q.approach for q in results]),
+        force=force,
+        approach=delta,
         results=tuple(results),
-        setup_time=setup if built else 0.0,
+        smooth=tuple(smooth) if smooth_offset else None,
+        setup_time=setup,
         wall_time=wall,
         cpu_time=cpu,
-        dofs=model.dofs,
+        dofs=dofs,
+        meshes=len(groups),
     )
 
 

@@ -55,6 +55,7 @@ Eqs (1)-(3) and (16); J. Dundurs, J. Appl. Mech. 36 (1969) 650.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from collections.abc import Callable
@@ -128,6 +129,9 @@ class ContactResult:
     mesh : MeshReport
     far_field_load : float
         Load of the Boussinesq far-field condition used [N].
+    stiffness : float
+        Contact stiffness dF/d delta [N/m] measured by the load balance (secant of its
+        last iterates); NaN for a solve at imposed approach.
     """
 
     force: float
@@ -150,6 +154,7 @@ class ContactResult:
     method: str
     mesh: MeshReport = field(repr=False)
     far_field_load: float
+    stiffness: float = float("nan")
 
 
 def _default_petsc_options(method: str) -> dict:
@@ -348,12 +353,14 @@ class ContactModel:
         self.zs.x.scatter_forward()
         # nodal surface heights at the contact DOFs (bounds of the active-set method)
         self.contact_zs = self.zs.x.array[self._contact_q]
+        # 1: the rough surface; 0: the smooth surface on the same mesh (flat top only)
+        self.rscale = fem.Constant(msh, default_scalar_type(1.0))
 
         gap0 = (
             (X[0] - self.xc) ** 2 / (2.0 * sc.wheel_radius)
             + X[1] ** 2 / (2.0 * sc.rail_radius)
             - self.delta
-            - self.zs
+            - self.rscale * self.zs
         )
         ds = ufl.Measure(
             "ds",
@@ -467,6 +474,20 @@ class ContactModel:
         self._unit_far = w
         self._position = xc
 
+    def use_roughness(self, on: bool) -> None:
+        """Solve on the rough surface (``True``) or on the smooth one on the same mesh.
+
+        The smooth solve on the same mesh and wheel position gives the discretisation's
+        own smooth answer, which a difference with the rough solve cancels (flat-top
+        geometry only: with ``geometry="rough"`` the surface is the mesh).
+        """
+        if not on and self.geometry == "rough":
+            raise ValueError(
+                "use_roughness(False) needs geometry='flat' (the rough surface is meshed)"
+            )
+        value = 1.0 if on else 0.0
+        self.rscale.value = value  # the next solve moves its guess with the new bound
+
     def _set_far_load(self, load: float) -> None:
         arr = self.g_far.x.array.reshape(-1, 3)
         scale = 0.0 if self.far_field == "fixed" else load / self.scale
@@ -482,7 +503,7 @@ class ContactModel:
             (xyz[:, 0] - xc) ** 2 / (2.0 * sc.wheel_radius)
             + xyz[:, 1] ** 2 / (2.0 * sc.rail_radius)
             - d
-            - self.contact_zs
+            - float(self.rscale.value) * self.contact_zs
         )
 
     def _linear_hertz(self, load: float) -> np.ndarray:
@@ -738,10 +759,18 @@ class ContactModel:
         position: float,
         *,
         approach_guess: float | None = None,
-        load_rtol: float = 1e-4,
+        stiffness_guess: float | None = None,
+        load_rtol: float = 1e-6,
         max_load_iterations: int = 30,
     ):
-        """Solve with the wheel carrying ``load`` [N] at centre ``position`` [m]."""
+        """Solve with the wheel carrying ``load`` [N] at centre ``position`` [m].
+
+        The approach is iterated until |F - P| <= load_rtol P: Newton steps with a
+        contact stiffness dF/d delta [N/m] that starts at ``stiffness_guess`` (None: the
+        linearised Hertz stiffness 1.5 F / delta at the current force) and is replaced by
+        the secant of the last two iterates once one is available (kept for later steps,
+        so the convergence stays superlinear when the steps become small).
+        """
         t0, c0 = time.perf_counter(), time.process_time()
         self._set_position(position)
         sc = self.scene
@@ -750,6 +779,9 @@ class ContactModel:
         self._start(load)
         newton = linear = solves = 0
         prev = None
+        k_est = None if stiffness_guess is None else float(stiffness_guess)
+        if k_est is not None and not (np.isfinite(k_est) and k_est > 0.0):
+            k_est = None
         for _ in range(max_load_iterations):
             self.delta.value = d
             its, lits, res = self._nonlinear_solve()
@@ -757,30 +789,30 @@ class ContactModel:
             m = self._measure()
             f = m["force"]
             err = f - load
+            if prev is not None and abs(d - prev[0]) > 1e-9 * abs(d):
+                secant = (f - prev[1]) / (d - prev[0])
+                if secant > 0.0:
+                    k_est = secant
             if abs(err) <= load_rtol * load:
                 break
             if f <= 0.0:
                 step = 0.5 * sc.with_load(load).approach
-            elif (
-                prev is not None
-                and abs(d - prev[0]) > 1e-3 * abs(d)
-                and (f - prev[1]) * (d - prev[0]) > 0
-            ):
-                # secant, only over steps long enough for the active-set noise
-                step = -err * (d - prev[0]) / (f - prev[1])
             else:
-                k = sc.with_load(f).stiffness  # linearised Hertz stiffness at f
+                k = k_est if k_est is not None else sc.with_load(f).stiffness
                 step = -err / k
             prev = (d, f)
             d = d + step
         else:
             raise ConvergenceError(
-                "load balance on the approach did not converge; remedy: raise max_load_iterations",
+                "load balance on the approach did not converge; remedy: raise "
+                "max_load_iterations or load_rtol",
                 reason="load-balance",
                 iterations=solves,
                 residual=abs(err),
             )
-        return self._result(m, d, position, newton, linear, solves, res, t0, c0)
+        out = self._result(m, d, position, newton, linear, solves, res, t0, c0)
+        k_out = k_est if k_est is not None else sc.with_load(load).stiffness
+        return dataclasses.replace(out, stiffness=float(k_out))
 
     def _result(self, m, approach, position, newton, linear, solves, res, t0, c0):
         self._check_edges(*m["box"])  # on the converged state only

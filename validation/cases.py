@@ -13,10 +13,13 @@ Cases (issue 5; seed Figs 5, 6, 8):
     Cosine at constant curvature ratio 10 (seed Fig. 6), 1 and 0.3, delta0 = 40 um,
     f_ND from the lower edge of the 0.1 band to the upper edge of the 5 band, three
     log-equal steps per one-third-octave band (55 values): q on crest and trough at
-    constant load, H = (q_crest - q_trough)/(2A).
+    constant load, H = (q_crest - q_trough)/(2A). The finite-element reference takes the
+    36 values up to f_ND = 1.31 (the 0.1 to 1.25 bands), with its smooth solve on the
+    same mesh subtracted.
 ``dipped_25kN``, ``dipped_50kN``, ``dipped_100kN``
     Dipped joint (Eq. 16, h = 3 mm, l = 0.5 m) at constant load: q across the whole
-    profile, |x_c| <= 0.55 m, spacing a/8.
+    profile, |x_c| <= 0.55 m, spacing a/8. The finite-element reference takes the 25
+    positions across the cusp, every a/4 with |x_c| <= 3a.
 
 Model options per accuracy level are in :data:`LEVELS`; the reference files are
 ``validation/reference/<case>__<model>__<level>.{csv,json}`` (:mod:`validation.store`).
@@ -80,6 +83,11 @@ class Case:
         ``compute(model, options, key) -> dict`` of column values for that point.
     parameters : dict
         What defines the case (stored in the sidecar).
+    subsets : dict
+        Model name -> the keys that model computes, where it cannot afford all of them
+        (the finite-element reference; each subset is stated in the case description).
+    model_options : dict
+        Model name -> options every level of that model uses for this case.
     """
 
     name: str
@@ -88,6 +96,12 @@ class Case:
     keys: tuple[str, ...]
     compute: Callable[[str, dict, str], dict] = field(repr=False)
     parameters: dict = field(default_factory=dict)
+    subsets: dict = field(default_factory=dict)
+    model_options: dict = field(default_factory=dict)
+
+    def keys_for(self, model: str) -> tuple[str, ...]:
+        """The keys ``model`` computes (all of them unless a subset is declared)."""
+        return tuple(self.subsets.get(model, self.keys))
 
 
 def _scene_dict(s: Scene) -> dict:
@@ -203,17 +217,27 @@ def _fig6_point(cr: float) -> Callable[[str, dict, str], dict]:
     return point
 
 
+#: Highest f_ND of the finite-element Fig. 6 points: above it the mesh must resolve
+#: half-wavelengths shorter than 0.38 a and one point costs minutes (issue 5 note).
+FIG6_FEM_MAX_F_ND = 1.33
+
+
 def _fig6_case(cr: float) -> Case:
     tag = f"{cr:g}".replace(".", "p")
+    keys = tuple(repr(float(f)) for f in fig6_f_nd())
     return Case(
         f"fig6_cr{tag}",
         f"cosine at curvature ratio {cr:g}, delta0 = 40 um: q at "
         "constant load on crest and trough, H = (q_crest - q_trough)/(2A) "
         "(seed Fig. 6)",
         ("f_nd", "wavelength_m", "amplitude_m", "q_crest_m", "q_trough_m", "H"),
-        tuple(repr(float(f)) for f in fig6_f_nd()),
+        keys,
         _fig6_point(cr),
-        {"scene": _scene_dict(S40), "curvature_ratio": cr},
+        {"scene": _scene_dict(S40), "curvature_ratio": cr, "fem_max_f_nd": FIG6_FEM_MAX_F_ND},
+        subsets={"fem": tuple(k for k in keys if float(k) <= FIG6_FEM_MAX_F_ND)},
+        # q of a few nm: the smooth solve on the same mesh cancels the discretisation's
+        # smooth error, and the load balance must fix the approach to 0.01 nm
+        model_options={"fem": {"smooth_offset": True, "load_rtol": 1e-7}},
     )
 
 
@@ -221,6 +245,10 @@ def _fig6_case(cr: float) -> Case:
 DIPPED_LOADS = (25e3, 50e3, 100e3)
 DIPPED_EXTENT = 0.55  # |x_c| <= this [m]
 DIPPED_CHUNK = 40  # positions per checkpointed sweep
+#: Finite-element positions of the dipped cases: every a/4 across the cusp, |x_c| <= 3a,
+#: in sweeps of DIPPED_FEM_CHUNK positions (the FE costs 10-60 s per position).
+DIPPED_FEM_EXTENT = 3.0
+DIPPED_FEM_CHUNK = 5
 
 
 def dipped_profile(scene: Scene) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -236,13 +264,25 @@ def dipped_profile(scene: Scene) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return x, r, positions
 
 
+def dipped_fem_positions(scene: Scene) -> np.ndarray:
+    """Wheel positions [m] of the finite-element dipped points: every a/4, |x_c| <= 3a."""
+    a = scene.semi_length
+    _, _, positions = dipped_profile(scene)
+    keep = np.abs(positions) <= DIPPED_FEM_EXTENT * a * (1 + 1e-9)
+    return positions[keep][::2]
+
+
 def _dipped_point(load: float) -> Callable[[str, dict, str], dict]:
     scene = Scene(wheel_radius=0.46, load=load)
 
     def point(model: str, options: dict, key: str) -> dict:
         x, r, positions = dipped_profile(scene)
-        i = int(key)
-        pos = positions[i * DIPPED_CHUNK : (i + 1) * DIPPED_CHUNK]
+        if key.startswith("cusp"):
+            i = int(key[4:])
+            pos = dipped_fem_positions(scene)[i * DIPPED_FEM_CHUNK : (i + 1) * DIPPED_FEM_CHUNK]
+        else:
+            i = int(key)
+            pos = positions[i * DIPPED_CHUNK : (i + 1) * DIPPED_CHUNK]
         q = get_model(model).equivalent_roughness(scene, x, r, positions=pos, **options)
         return {
             "x_c_m": pos.tolist(),
@@ -257,6 +297,7 @@ def _dipped_case(load: float) -> Case:
     scene = Scene(wheel_radius=0.46, load=load)
     _, _, positions = dipped_profile(scene)
     chunks = math.ceil(positions.size / DIPPED_CHUNK)
+    n_fem = math.ceil(dipped_fem_positions(scene).size / DIPPED_FEM_CHUNK)
     return Case(
         f"dipped_{load / 1e3:g}kN",
         f"dipped joint (Eq. 16, h = 3 mm, l = 0.5 m) at "
@@ -271,7 +312,10 @@ def _dipped_case(load: float) -> Case:
             "half_length_m": 0.5,
             "extent_m": DIPPED_EXTENT,
             "positions": int(positions.size),
+            "fem_positions": "every a/4 with |x_c| <= 3a",
         },
+        subsets={"fem": tuple(f"cusp{i}" for i in range(n_fem))},
+        model_options={"fem": {"group_span": 1.0}},  # one mesh per sweep of 5 positions
     )
 
 
@@ -318,7 +362,8 @@ def generate(
             f"unknown level {level!r} for {model}; choose from {sorted(LEVELS[model])}"
         )
     c = CASES[case]
-    options = dict(LEVELS[model][level])
+    options = {**c.model_options.get(model, {}), **LEVELS[model][level]}
+    keys = c.keys_for(model)
     if model == "fem":
         options.setdefault("progress", False)
     stem = file_stem(case, model, level)
@@ -332,10 +377,10 @@ def generate(
     from tqdm import tqdm
 
     t_all = time.perf_counter()
-    todo = [k for k in c.keys if k not in cp]
+    todo = [k for k in keys if k not in cp]
     with tqdm(
-        total=len(c.keys),
-        initial=len(c.keys) - len(todo),
+        total=len(keys),
+        initial=len(keys) - len(todo),
         desc=stem,
         file=sys.stderr,
         disable=not progress,
@@ -347,18 +392,18 @@ def generate(
             cp.record(key, row)
             bar.update()
     cols: dict[str, list] = {name: [] for name in schema(case)}
-    for key in c.keys:
+    for key in keys:
         row = cp[key]
         vec = isinstance(row[c.columns[0]], list)
         for name in c.columns:
             cols[name] += row[name] if vec else [row[name]]
         n = len(row[c.columns[0]]) if vec else 1
         cols["wall_time_s"] += [row["wall_time_s"] / n] * n
-    point_times = [cp[k]["wall_time_s"] for k in c.keys]
+    point_times = [cp[k]["wall_time_s"] for k in keys]
     stats = {
-        "points": len(c.keys),
+        "points": len(keys),
         "point_wall_time_s_total": float(np.sum(point_times)),
-        "resumed_points": len(c.keys) - len(todo),
+        "resumed_points": len(keys) - len(todo),
     }
     mod = get_model(model)
     if hasattr(mod, "statistics"):

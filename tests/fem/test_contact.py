@@ -175,14 +175,37 @@ def test_uniform_offset_is_equivalent_roughness():
     assert_allclose(q - q0, 5e-6, rtol=2e-2, err_msg="q follows a uniform offset")
 
 
+def test_smooth_offset_cancels_the_discretisation_error():
+    """With smooth_offset a uniform 5 um rise shall give q = 5 um within 1e-3 on a coarse
+    mesh (the smooth solve on the same mesh cancels its 1e-3-of-delta0 error), and
+    positions further apart than group_span shall get meshes of their own."""
+    sc = Scene(load=50e3)
+    x = np.linspace(-0.05, 0.05, 1001)
+    sw = fem.sweep(
+        sc,
+        x,
+        np.full_like(x, 5e-6),
+        positions=[0.0, 0.01],
+        resolution=3,
+        progress=False,
+        smooth_offset=True,
+    )
+    assert sw.meshes == 2 and len(sw.smooth) == 2
+    assert_allclose(sc.approach - sw.approach, 5e-6, rtol=1e-3, err_msg="q of a uniform rise")
+    with pytest.raises(ValueError, match="load_rtol"):
+        fem.sweep(sc, x, np.zeros_like(x), positions=[0.0], load_rtol=0.5, progress=False)
+
+
 def test_sweep_reuses_one_mesh_and_is_shift_invariant():
     """On a smooth surface a sweep over three positions (one mesh, warm starts) shall give the
     same approach at every position within 0.2 % and the Hertz approach within 1 %."""
     sc = Scene(load=50e3)
     x = np.linspace(-0.05, 0.05, 1001)
     pos = [-2e-3, 0.0, 3e-3]
-    sw = fem.sweep(sc, x, np.zeros_like(x), positions=pos, resolution=3, progress=False)
-    assert len(sw.results) == 3 and all(r.dofs == sw.dofs for r in sw.results)
+    sw = fem.sweep(
+        sc, x, np.zeros_like(x), positions=pos, resolution=3, progress=False, group_span=2.0
+    )
+    assert sw.meshes == 1 and all(r.dofs == sw.dofs for r in sw.results)
     assert_allclose(sw.approach, sw.approach[1], rtol=2e-3, err_msg="shift invariance")
     assert_allclose(sw.approach, sc.approach, rtol=1e-2, err_msg="Hertz approach")
     assert_allclose(
