@@ -278,18 +278,20 @@ def _rank() -> int:
 def _predict(history, xc: float, lift: float, hertz_approach: float) -> float:
     """Approach guess [m] at ``xc`` from the previous positions of the group.
 
-    delta = lift + e, with e the elastic part; e is extrapolated linearly from the last
-    two positions (held from the last one, or the Hertz approach for the first).
+    delta = e - lift: the wheel rests on the local surface (``lift``, the height [m] at
+    which it first touches, raises it) and sinks by the elastic part e, which is
+    extrapolated linearly from the last two positions (held from the last one, or the
+    Hertz approach for the first).
     """
     if not history:
-        return hertz_approach + lift
+        return hertz_approach - lift
     x1, d1, h1 = history[-1][:3]
-    e1 = d1 - h1
+    e1 = d1 + h1
     if len(history) >= 2:
         x0, d0, h0 = history[-2][:3]
         if x1 != x0:
-            e1 = e1 + (e1 - (d0 - h0)) * (xc - x1) / (x1 - x0)
-    return lift + e1
+            e1 = e1 + (e1 - (d0 + h0)) * (xc - x1) / (x1 - x0)
+    return e1 - lift
 
 
 def _lift(surface, xc: float, scene: Scene) -> float:

@@ -670,8 +670,10 @@ class ContactModel:
         return {
             "box": (xmin, xmax, ymin, ymax),
             "force": self.symmetry_factor * s0,
-            "a": math.sqrt(5.0 * sxx / s0),
-            "b": math.sqrt(5.0 * syy / s0),
+            # P2 vertex forces of a positive pressure are negative: a tiny contact
+            # (an intermediate load iterate) can give a negative second moment
+            "a": math.sqrt(max(5.0 * sxx / s0, 0.0)),
+            "b": math.sqrt(max(5.0 * syy / s0, 0.0)),
             "xbar": xbar,
             "ex": ex,
             "ey": ey,
