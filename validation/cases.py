@@ -14,7 +14,7 @@ Cases (issue 5; seed Figs 5, 6, 8):
     f_ND from the lower edge of the 0.1 band to the upper edge of the 5 band, three
     log-equal steps per one-third-octave band (55 values): q on crest and trough at
     constant load, H = (q_crest - q_trough)/(2A). The finite-element reference takes the
-    36 values up to f_ND = 1.31 (the 0.1 to 1.25 bands), with its smooth solve on the
+    37 values up to f_ND = 1.41 (the 0.1 to 1.25 bands), with its smooth solve on the
     same mesh subtracted.
 ``dipped_25kN``, ``dipped_50kN``, ``dipped_100kN``
     Dipped joint (Eq. 16, h = 3 mm, l = 0.5 m) at constant load: q across the whole
@@ -217,9 +217,10 @@ def _fig6_point(cr: float) -> Callable[[str, dict, str], dict]:
     return point
 
 
-#: Highest f_ND of the finite-element Fig. 6 points: above it the mesh must resolve
-#: half-wavelengths shorter than 0.38 a and one point costs minutes (issue 5 note).
-FIG6_FEM_MAX_F_ND = 1.33
+#: Highest f_ND of the finite-element Fig. 6 points (the upper edge of the 1.25 band):
+#: above it the mesh must resolve half-wavelengths shorter than 0.7 a and one point
+#: costs minutes (issue 5 note).
+FIG6_FEM_MAX_F_ND = 1.42
 
 
 def _fig6_case(cr: float) -> Case:
