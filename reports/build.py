@@ -183,6 +183,7 @@ def _summary(ctx: _Ctx) -> str:
                     _num(r["max_dB"]),
                     _num(r["rms_dB"]),
                     _num(r["force_error_pct"]),
+                    _num(r["max_q_error_um"]),
                     _num(r["seconds_per_position"], ".2e"),
                 ]
             )
@@ -196,6 +197,7 @@ def _summary(ctx: _Ctx) -> str:
                     "max band error [dB]",
                     "RMS band error [dB]",
                     "max force error [%]",
+                    "max q error at the reference positions [um]",
                     "time per position [s]",
                 ],
                 rows,

@@ -14,8 +14,9 @@ Cases (issue 5; seed Figs 5, 6, 8):
     f_ND from the lower edge of the 0.1 band to the upper edge of the 5 band, three
     log-equal steps per one-third-octave band (55 values): q on crest and trough at
     constant load, H = (q_crest - q_trough)/(2A). The finite-element reference takes the
-    37 values up to f_ND = 1.41 (the 0.1 to 1.25 bands), with its smooth solve on the
-    same mesh subtracted.
+    37 values up to f_ND = 1.41 (the 0.1 to 1.25 bands) at CR 10 and the 28 up to 0.71
+    (the 0.1 to 0.63 bands) at CR 1 and 0.3, with its smooth solve on the same mesh
+    subtracted.
 ``dipped_25kN``, ``dipped_50kN``, ``dipped_100kN``
     Dipped joint (Eq. 16, h = 3 mm, l = 0.5 m) at constant load: q across the whole
     profile, |x_c| <= 0.55 m, spacing a/8. The finite-element reference takes the 25
@@ -217,10 +218,12 @@ def _fig6_point(cr: float) -> Callable[[str, dict, str], dict]:
     return point
 
 
-#: Highest f_ND of the finite-element Fig. 6 points (the upper edge of the 1.25 band):
-#: above it the mesh must resolve half-wavelengths shorter than 0.7 a and one point
-#: costs minutes (issue 5 note).
-FIG6_FEM_MAX_F_ND = 1.42
+#: Highest f_ND of the finite-element Fig. 6 points per curvature ratio (an upper band
+#: edge): above it the mesh must resolve half-wavelengths shorter than 0.7 a and one
+#: point costs minutes on this machine (issue 5 note). CR 10 (the seed's figure) to the
+#: 1.25 band; CR 1 and 0.3 to the 0.63 band (28 values), which holds the lost trough
+#: contact of CR 0.3.
+FIG6_FEM_MAX_F_ND = {10.0: 1.42, 1.0: 0.71, 0.3: 0.71}
 
 
 def _fig6_case(cr: float) -> Case:
@@ -234,8 +237,8 @@ def _fig6_case(cr: float) -> Case:
         ("f_nd", "wavelength_m", "amplitude_m", "q_crest_m", "q_trough_m", "H"),
         keys,
         _fig6_point(cr),
-        {"scene": _scene_dict(S40), "curvature_ratio": cr, "fem_max_f_nd": FIG6_FEM_MAX_F_ND},
-        subsets={"fem": tuple(k for k in keys if float(k) <= FIG6_FEM_MAX_F_ND)},
+        {"scene": _scene_dict(S40), "curvature_ratio": cr, "fem_max_f_nd": FIG6_FEM_MAX_F_ND[cr]},
+        subsets={"fem": tuple(k for k in keys if float(k) <= FIG6_FEM_MAX_F_ND[cr])},
         # q of a few nm: the smooth solve on the same mesh cancels the discretisation's
         # smooth error, and the load balance must fix the approach to 0.01 nm
         model_options={"fem": {"smooth_offset": True, "load_rtol": 1e-7}},

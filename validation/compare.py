@@ -5,7 +5,11 @@ draw the seed's figure analogues from the same numbers, matplotlib imported insi
 
 The reference of a case is the first stored of :data:`REFERENCES` (the finite-element
 model at its fine level, else the Boussinesq solver at its fine level); every function
-says which one it used.
+says which one it used. The finite-element reference covers part of some cases (the
+Fig. 6 bands up to f_ND = 1.25, the 25 dipped-joint positions across the cusp;
+:attr:`validation.cases.Case.subsets`): band comparisons against it use the bands it
+covers, and a comparison that needs the whole profile (the dipped joint's band levels)
+takes the first reference that covers every point (``complete=True``).
 """
 
 from __future__ import annotations
@@ -24,7 +28,10 @@ __all__ = [
     "REFERENCES",
     "MODELS",
     "reference_for",
+    "references_for",
+    "covers",
     "available",
+    "dipped_point_comparison",
     "BandComparison",
     "fig6_comparison",
     "fig8_comparison",
@@ -56,15 +63,47 @@ def available(case: str, model: str, level: str, *, directory: Path = store.REFE
     ).exists()
 
 
+def covers(case: str, model: str) -> bool:
+    """True when ``model`` computes every point of ``case`` (no declared subset)."""
+    c = cases.CASES[case]
+    return set(c.keys_for(model)) == set(c.keys)
+
+
+def references_for(
+    case: str,
+    *,
+    directory: Path = store.REFERENCE_DIR,
+    exclude: str | None = None,
+    complete: bool = False,
+) -> list[tuple[str, str]]:
+    """Every stored reference (model, level) of ``case``, in the order of REFERENCES.
+
+    ``complete``: only references covering every point of the case (:func:`covers`).
+    """
+    return [
+        (model, level)
+        for model, level in REFERENCES
+        if model != exclude
+        and (not complete or covers(case, model))
+        and available(case, model, level, directory=directory)
+    ]
+
+
 def reference_for(
-    case: str, *, directory: Path = store.REFERENCE_DIR, exclude: str | None = None
+    case: str,
+    *,
+    directory: Path = store.REFERENCE_DIR,
+    exclude: str | None = None,
+    complete: bool = False,
 ) -> tuple[str, str]:
-    """(model, level) of the reference used for ``case``: the first stored of REFERENCES."""
-    for model, level in REFERENCES:
-        if model != exclude and available(case, model, level, directory=directory):
-            return model, level
+    """(model, level) of the reference used for ``case``: the first stored of REFERENCES
+    (covering every point of the case when ``complete``)."""
+    refs = references_for(case, directory=directory, exclude=exclude, complete=complete)
+    if refs:
+        return refs[0]
     raise store.ReferenceDataError(
-        f"no reference stored for case {case!r} (looked for {REFERENCES}); generate it with "
+        f"no reference stored for case {case!r} (looked for {REFERENCES}"
+        f"{', covering every point' if complete else ''}); generate it with "
         f"'contact-filters reference generate --case {case}'"
     )
 
@@ -106,10 +145,16 @@ class BandComparison:
         return float(np.sqrt(np.nanmean(self.error_dB**2)))
 
 
-def _fig6_levels(cols) -> tuple[np.ndarray, np.ndarray]:
-    centres = bands.band_centres(0.1, 5.0)
-    _, level = bands.smooth_filter(cols["f_nd"], cols["H"], centres=centres)
-    return centres, level
+def _fig6_levels(cols, centres=None) -> tuple[np.ndarray, np.ndarray]:
+    """Band levels [dB] of a stored Fig. 6 curve: every band of 0.1 ... 5 inside the
+    stored f_ND range (a partial reference covers fewer), or the ``centres`` given."""
+    f = np.asarray(cols["f_nd"], dtype=float)
+    if centres is None:
+        c = bands.band_centres(0.1, 5.0)
+        lo, hi = bands.band_edges(c)
+        eps = 1e-9
+        centres = c[(lo >= f.min() * (1 - eps)) & (hi <= f.max() * (1 + eps))]
+    return bands.smooth_filter(f, cols["H"], centres=centres)
 
 
 def fig6_comparison(
@@ -121,13 +166,15 @@ def fig6_comparison(
 ) -> BandComparison:
     """Seed Fig. 6 analogue: one-third-octave cosine filter effect of ``model`` against the
     reference at a curvature ratio (tag "10", "1" or "0p3"). Both curves are smoothed the
-    same way from the same f_ND samples (|H|^2 averaged over each band, DESIGN.md)."""
+    same way from the same f_ND samples (|H|^2 averaged over each band, DESIGN.md), over
+    the bands both cover."""
     case = f"fig6_cr{curvature_ratio_tag}"
     ref = reference or reference_for(case, directory=directory, exclude=model)
     rcols, _ = cases.load(case, *ref, directory=directory)
     mcols, _ = cases.load(case, model, MODELS[model], directory=directory)
-    c, lr = _fig6_levels(rcols)
-    _, lm = _fig6_levels(mcols)
+    c = np.intersect1d(_fig6_levels(rcols)[0], _fig6_levels(mcols)[0])  # bands both cover
+    _, lr = _fig6_levels(rcols, c)
+    _, lm = _fig6_levels(mcols, c)
     return BandComparison(case, model, "/".join(ref), c, lm, lr)
 
 
@@ -145,15 +192,57 @@ def fig8_comparison(
     reference: tuple[str, str] | None = None,
 ) -> BandComparison:
     """Seed Fig. 8 analogue: dipped-joint filter effect (band level of q minus that of r over
-    the whole profile) of ``model`` against the reference, at 25, 50 or 100 kN."""
+    the whole profile) of ``model`` against the first reference covering the whole
+    profile, at 25, 50 or 100 kN."""
     case = f"dipped_{load_kN:g}kN"
     scene = Scene(wheel_radius=0.46, load=load_kN * 1e3)
-    ref = reference or reference_for(case, directory=directory, exclude=model)
+    ref = reference or reference_for(case, directory=directory, exclude=model, complete=True)
     rcols, _ = cases.load(case, *ref, directory=directory)
     mcols, _ = cases.load(case, model, MODELS[model], directory=directory)
     c, lr = _dipped_levels(rcols, scene)
     _, lm = _dipped_levels(mcols, scene)
     return BandComparison(case, model, "/".join(ref), c, lm, lr)
+
+
+def dipped_point_comparison(
+    load_kN: int,
+    model: str,
+    *,
+    directory: Path = store.REFERENCE_DIR,
+    reference: tuple[str, str] | None = None,
+    level: str | None = None,
+) -> dict:
+    """Equivalent roughness of ``model`` against the reference at the positions both hold
+    (those of the one covering fewer: the finite-element positions across the cusp).
+
+    Returns
+    -------
+    dict
+        ``x_c_m``, ``q_m`` (model), ``ref_q_m``, ``error_m`` (model - reference) [m],
+        ``max_error_m`` [m] and ``reference`` ("model/level").
+    """
+    case = f"dipped_{load_kN:g}kN"
+    ref = reference or reference_for(case, directory=directory, exclude=model)
+    rc, _ = cases.load(case, *ref, directory=directory)
+    mc, _ = cases.load(case, model, level or MODELS[model], directory=directory)
+    few, many = (rc, mc) if rc["x_c_m"].size <= mc["x_c_m"].size else (mc, rc)
+    idx = np.clip(np.searchsorted(many["x_c_m"], few["x_c_m"]), 0, many["x_c_m"].size - 1)
+    tol = 1e-9 * max(1.0, float(np.max(np.abs(few["x_c_m"]))))
+    if not np.allclose(many["x_c_m"][idx], few["x_c_m"], rtol=0.0, atol=tol):
+        raise store.ReferenceDataError(
+            f"{case}: the {model} and {'/'.join(ref)} positions are not on one grid"
+        )
+    q_few, q_many = few["q_m"], many["q_m"][idx]
+    q_model, q_ref = (q_many, q_few) if few is rc else (q_few, q_many)
+    err = q_model - q_ref
+    return {
+        "x_c_m": few["x_c_m"],
+        "q_m": q_model,
+        "ref_q_m": q_ref,
+        "error_m": err,
+        "max_error_m": float(np.max(np.abs(err))),
+        "reference": "/".join(ref),
+    }
 
 
 def fig5_comparison(
@@ -191,24 +280,37 @@ def hertz_errors(
 
 
 def _band_cases():
-    """(case, comparison thunk factory, positions per stored point) of the banded cases."""
+    """(case, comparison factory(model, directory, reference), positions per stored point,
+    needs the whole profile) of the banded cases."""
     out = [
-        (f"fig6_cr{t}", lambda m, d, t=t: fig6_comparison(t, m, directory=d), 2)
+        (
+            f"fig6_cr{t}",
+            lambda m, d, ref, t=t: fig6_comparison(t, m, directory=d, reference=ref),
+            2,
+            False,
+        )
         for t in ("10", "1", "0p3")
     ]
     out += [
-        (f"dipped_{ld}kN", lambda m, d, ld=ld: fig8_comparison(ld, m, directory=d), 1)
+        (
+            f"dipped_{ld}kN",
+            lambda m, d, ref, ld=ld: fig8_comparison(ld, m, directory=d, reference=ref),
+            1,
+            True,
+        )
         for ld in (25, 50, 100)
     ]
     return out
 
 
 def accuracy_table(*, directory: Path = store.REFERENCE_DIR) -> list[dict]:
-    """One row per (model, case) with max and RMS band error [dB] or force error [%] and
-    the time per position [s], from whatever is stored."""
+    """One row per (model, case, reference) with max and RMS band error [dB], the force
+    error [%] (Fig. 5) or the largest q error [um] at the reference's positions (a
+    dipped-joint reference covering part of the profile), and the time per position [s],
+    from whatever is stored. Every stored reference of a case gets its rows."""
     rows = []
 
-    def add(model, level, case, reference, max_db, rms_db, force_pct, per_point):
+    def add(model, level, case, reference, max_db, rms_db, force_pct, per_point, q_um=np.nan):
         cols, _ = cases.load(case, model, level, directory=directory)
         rows.append(
             {
@@ -218,37 +320,59 @@ def accuracy_table(*, directory: Path = store.REFERENCE_DIR) -> list[dict]:
                 "max_dB": max_db,
                 "rms_dB": rms_db,
                 "force_error_pct": force_pct,
+                "max_q_error_um": q_um,
                 "seconds_per_position": float(np.mean(cols["wall_time_s"]) / per_point),
             }
         )
 
     for model, level in MODELS.items():
-        for case, comparison, per_point in _band_cases():
+        for case, comparison, per_point, whole in _band_cases():
             if not available(case, model, level, directory=directory):
                 continue
-            try:
-                c = comparison(model, directory)
-            except store.ReferenceDataError:
-                continue
-            add(model, level, case, c.reference, c.max_error_dB, c.rms_error_dB, np.nan, per_point)
+            for ref in references_for(case, directory=directory, exclude=model):
+                if not whole or (covers(case, ref[0]) and covers(case, model)):
+                    c = comparison(model, directory, ref)
+                    add(
+                        model,
+                        level,
+                        case,
+                        c.reference,
+                        c.max_error_dB,
+                        c.rms_error_dB,
+                        np.nan,
+                        per_point,
+                    )
+                else:
+                    d = dipped_point_comparison(
+                        int(case.split("_")[1][:-2]), model, directory=directory, reference=ref
+                    )
+                    add(
+                        model,
+                        level,
+                        case,
+                        d["reference"],
+                        np.nan,
+                        np.nan,
+                        np.nan,
+                        per_point,
+                        1e6 * d["max_error_m"],
+                    )
         case = "fig5_load_amplitude"
         if not available(case, model, level, directory=directory):
             continue
-        try:
-            d = fig5_comparison(model, directory=directory)
-        except store.ReferenceDataError:
-            continue
-        err = np.concatenate([d["crest_error"], d["trough_error"]])
-        add(
-            model,
-            level,
-            case,
-            d["reference"],
-            np.nan,
-            np.nan,
-            float(100 * np.nanmax(np.abs(err))),
-            2,
-        )
+        for ref in references_for(case, directory=directory, exclude=model):
+            d = fig5_comparison(model, directory=directory, reference=ref)
+            err = np.concatenate([d["crest_error"], d["trough_error"]])
+            add(
+                model,
+                level,
+                case,
+                d["reference"],
+                np.nan,
+                np.nan,
+                float(100 * np.nanmax(np.abs(err))),
+                2,
+            )
     return rows
 
 
@@ -319,21 +443,25 @@ def plot_fig6(path: Path, tag: str, *, directory: Path = store.REFERENCE_DIR) ->
 
 def plot_fig8(path: Path, load_kN: int, *, directory: Path = store.REFERENCE_DIR) -> Path:
     """Seed Fig. 8 analogue (one load) from the stored data, with the CR = 10 cosine
-    reference for comparison as in the seed."""
+    reference for comparison as in the seed; beside it, q - r across the cusp for every
+    model at the positions of a reference covering only the cusp (the finite elements)."""
     from reports.figures import _save
 
     plt = _plt()
-    fig, ax = plt.subplots()
     case = f"dipped_{load_kN:g}kN"
+    partial = [ref for ref in references_for(case, directory=directory) if not covers(case, ref[0])]
+    fig, axes = plt.subplots(1, 2 if partial else 1, figsize=(11 if partial else 6.4, 4.8))
+    axes = np.atleast_1d(axes)
+    ax = axes[0]
     scene = Scene(wheel_radius=0.46, load=load_kN * 1e3)
     for model, level in MODELS.items():
-        if not available(case, model, level, directory=directory):
+        if not available(case, model, level, directory=directory) or not covers(case, model):
             continue
         cols, _ = cases.load(case, model, level, directory=directory)
         c, lv = _dipped_levels(cols, scene)
         ax.semilogx(c, lv, marker="o", ms=3, label=model)
     try:
-        ref = reference_for("fig6_cr10", directory=directory)
+        ref = reference_for("fig6_cr10", directory=directory, complete=True)
         cols, _ = cases.load("fig6_cr10", *ref, directory=directory)
         c, lv = _fig6_levels(cols)
         ax.semilogx(c, lv, ":", color="k", label=f"cosine CR 10 ({ref[0]})")
@@ -343,6 +471,22 @@ def plot_fig8(path: Path, load_kN: int, *, directory: Path = store.REFERENCE_DIR
     ax.set_ylabel("filter effect [dB]")
     ax.set_title(f"Dipped joint filter effect, {load_kN:g} kN (seed Fig. 8 analogue)")
     ax.legend(fontsize=8)
+    if partial:
+        ax = axes[1]
+        rc, _ = cases.load(case, *partial[0], directory=directory)
+        a = scene.semi_length
+        for model, level in MODELS.items():
+            if not available(case, model, level, directory=directory):
+                continue
+            if model == partial[0][0]:
+                ax.plot(rc["x_c_m"] / a, 1e6 * (rc["q_m"] - rc["r_m"]), "ko", ms=4, label=model)
+                continue
+            d = dipped_point_comparison(load_kN, model, directory=directory, reference=partial[0])
+            ax.plot(d["x_c_m"] / a, 1e6 * (d["q_m"] - rc["r_m"]), "-", label=model)
+        ax.set_xlabel("wheel position x_c / a")
+        ax.set_ylabel("q - r [um]")
+        ax.set_title(f"across the cusp ({'/'.join(partial[0])} positions)")
+        ax.legend(fontsize=8)
     return _save(fig, path)
 
 

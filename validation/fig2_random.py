@@ -27,8 +27,12 @@ line (every line has the same band levels by construction). All models answer th
 constant-load question (q = delta0 - delta), as the seed's section 2.4. The "average"
 curve is the mean of the per-realisation dB values.
 
-No FE row: the finite-element reference (issue 7 asks for it "where affordable") needs
-hours per random realisation on this machine; :data:`MODELS` is the hook to add it.
+Finite-element rows where affordable (:func:`compute_fem_bands`): the FE needs about a
+minute per wheel position on a random 2-D map, so a whole 0.5 m realisation (2500
+positions) is out of reach; instead a short periodic realisation carrying only the bands
+2.5-4 kHz (where the seed finds 2-D and 3-D diverge) is filtered by every model and by
+the FE at two mesh resolutions, wheel positions covering exactly one period (no leakage),
+so the FE arbitrates between the 2-D and 3-D answers in those bands.
 
 Results go to ``validation/reference/fig2_random/`` (one CSV per model with every
 realisation and the mean, and ``summary.csv`` with the 2-D/3-D differences), each with
@@ -71,6 +75,9 @@ __all__ = [
     "divergence",
     "sensitivity",
     "store_sensitivity",
+    "compute_fem_bands",
+    "store_fem_bands",
+    "load_fem_bands",
 ]
 
 #: Models of the figure, in plotting order (add "fem" here when it is affordable).
@@ -251,6 +258,135 @@ def compute(
         average="mean of dB over realisations",
     )
     return Fig2Result(centres, effect, params, timings)
+
+
+#: Bands [Hz] of the finite-element check (the seed's 2-D/3-D divergence region).
+FEM_BANDS_HZ = (2500.0, 3150.0, 4000.0)
+
+
+def compute_fem_bands(
+    *,
+    bands_hz=FEM_BANDS_HZ,
+    wavelengths_per_period: int = 4,
+    samples: int = 224,
+    position_step: int = 14,
+    lines: int = 7,
+    half_width: float = 9e-3,
+    alpha: float = ALPHA,
+    seed: int = 2,
+    speed: float = SPEED,
+    fem_resolutions=(3.0, 4.0),
+    models=MODELS,
+    boussinesq_resolution: float = 16.0,
+    progress: bool = False,
+) -> Fig2Result:
+    """Filter effect of every model and of the FE on a short periodic random realisation.
+
+    The realisation has the block-braked wheel spectrum in ``bands_hz`` only (at
+    ``speed``), Remington's lateral coherence (``alpha``) across ``lines`` lines on
+    [-half_width, half_width] [m], and a period of ``wavelengths_per_period`` times the
+    longest band wavelength. Every model answers the constant-load question at the
+    wheel positions ``x[::position_step]`` covering one period (16 positions 2.8 mm apart
+    by default: their Nyquist wavelength 5.5 mm stays below the 4 kHz band's shortest,
+    6.2 mm, at 100 km/h); the filter effect per band is the band level of q minus
+    that of the centre line (:func:`filters.bands.filter_effect`).
+
+    Returns
+    -------
+    Fig2Result
+        ``effect`` has one row per model and, for the FE, ``fem_res<N>`` per resolution.
+    """
+    scene = Scene(wheel_radius=WHEEL_RADIUS, rail_radius=WHEEL_RADIUS, load=LOAD)
+    a = scene.semi_length
+    centres = bands.band_centres(min(bands_hz), max(bands_hz))
+    lam_bands = speed / centres
+    period = wavelengths_per_period * float(lam_bands.max())
+    dx = period / samples
+    x = np.arange(samples) * dx
+    y = np.linspace(-half_width, half_width, lines)
+    centre = lines // 2
+    lam, lev = load_spectrum("wheel_cast_iron_block")
+    # the wavelength bands of the table that overlap the frequency bands at this speed
+    lo, hi = lam_bands.min() * 10**-0.05, lam_bands.max() * 10**0.05
+    keep = (lam * 10**0.05 > lo) & (lam * 10**-0.05 < hi)
+    rough = random_field.realisations(
+        1, x, y, spectrum=(lam[keep], lev[keep]), alpha=alpha, seed=seed
+    )[0]
+    # the period is shorter than the models' windows: tile it (periodic by construction)
+    reps = int(np.ceil(12.0 * a / period))
+    xe = np.arange(-reps * samples, (reps + 1) * samples) * dx
+    re = np.tile(rough, (2 * reps + 1, 1))
+    pos = x[::position_step]
+    runs = [(m, get_model(m), {}) for m in models]
+    runs += [(f"fem_res{r:g}", get_model("fem"), {"resolution": r}) for r in fem_resolutions]
+    effect, timings = {}, {}
+    for name, mod, kw in runs:
+        kw = dict(kw)
+        if name == "remington":
+            kw["alpha"] = alpha
+        if name == "boussinesq":
+            kw["resolution"] = boussinesq_resolution
+        if name.startswith("fem"):
+            kw["progress"] = progress
+        t0 = time.perf_counter()
+        if name in ("mattress", "window", "remington"):
+            q = mod.equivalent_roughness(scene, xe, re[:, centre].copy(), positions=pos, **kw)
+        else:
+            q = mod.equivalent_roughness(scene, xe, re, positions=pos, lateral=y, **kw)
+        timings[name] = time.perf_counter() - t0
+        _, eff = bands.filter_effect(
+            xe, re[:, centre], q, positions=pos, axis="frequency", speed=speed, centres=centres
+        )
+        effect[name] = eff[None, :]
+        if progress:
+            print(f"fem bands {name}: {timings[name]:.1f} s", flush=True)
+    params = dict(
+        wheel_radius_m=WHEEL_RADIUS,
+        load_N=LOAD,
+        semi_length_m=a,
+        speed_m_per_s=speed,
+        spectrum="wheel_cast_iron_block, bands " + " ".join(f"{f:g}" for f in centres) + " Hz",
+        period_m=period,
+        dx_m=dx,
+        positions=int(pos.size),
+        position_spacing_m=float(position_step * dx),
+        lines=lines,
+        lateral_m=" ".join(f"{v:.6g}" for v in y),
+        alpha=alpha,
+        seed=seed,
+        fem_resolutions=" ".join(f"{r:g}" for r in fem_resolutions),
+        boussinesq_resolution=boussinesq_resolution,
+        question="constant load, q = delta0 - delta",
+    )
+    return Fig2Result(centres, effect, params, timings)
+
+
+def store_fem_bands(result: Fig2Result, directory: Path = REFERENCE_DIR) -> Path:
+    """Write :func:`compute_fem_bands` to ``fem_bands.csv`` (atomically, provenance header)."""
+    head = "".join(f"# {line}\n" for line in _provenance(result))
+    head = head.replace(
+        "validation.fig2_random.compute)", "validation.fig2_random.compute_fem_bands)"
+    )
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    names = list(result.effect)
+    w.writerow(["frequency_Hz", *[f"{m}_dB" for m in names]])
+    for j, f in enumerate(result.frequency):
+        w.writerow([f"{f:.6g}", *[f"{result.effect[m][0, j]:.4f}" for m in names]])
+    path = Path(directory) / "fem_bands.csv"
+    write_atomic(path, head + buf.getvalue())
+    return path
+
+
+def load_fem_bands(directory: Path = REFERENCE_DIR) -> dict[str, np.ndarray]:
+    """Read ``fem_bands.csv``: column name -> values (``frequency_Hz``, ``<model>_dB``)."""
+    path = Path(directory) / "fem_bands.csv"
+    if not path.exists():
+        raise FileNotFoundError(f"{path} missing: run python -m validation.fig2_random fem")
+    lines = [ln for ln in path.read_text().splitlines() if not ln.startswith("#")]
+    names = lines[0].split(",")
+    table = np.array([[float(c) for c in ln.split(",")] for ln in lines[1:]])
+    return {n: table[:, i] for i, n in enumerate(names)}
 
 
 def divergence(
@@ -478,7 +614,15 @@ def plot(result: Fig2Result | None = None, path: Path | None = None):
 
 
 def main(argv=None) -> int:
-    """Recompute, store and plot (``python -m validation.fig2_random``)."""
+    """Recompute, store and plot (``python -m validation.fig2_random``); with the argument
+    ``fem`` only the finite-element band check (:func:`compute_fem_bands`)."""
+    argv = sys.argv[1:] if argv is None else argv
+    if argv and argv[0] == "fem":
+        res = compute_fem_bands(progress=True)
+        print("wrote", store_fem_bands(res))
+        for name, eff in res.effect.items():
+            print(f"{name:12s}", np.round(eff[0], 2), f"{res.timings[name]:.1f} s")
+        return 0
     result = compute(progress=True)
     for p in store(result):
         print("wrote", p)

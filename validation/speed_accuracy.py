@@ -12,7 +12,14 @@ position [s]. Settings:
 - Remington: the same sampling (its transfer function is exact; only the FFT
   application depends on it);
 - Boussinesq: cells per Hertz semi-axis (``resolution``);
-- FE: elements per contact semi-length (``resolution``), when requested (slow).
+- FE: elements per contact semi-length (``resolution``), when requested live (slow);
+  by default its rows come from the stored ``fig6_cr10`` finite-element levels (coarse,
+  fine, finer), over the bands they cover (f_ND 0.1 ... 1.25), with the wall time per
+  position the generation recorded (two generations sharing the two cores).
+
+The reference is the first stored that covers every band (``complete=True``: the
+Boussinesq solver at its fine level, itself checked against the finite elements where they
+are stored, ``validation/test_reference.py``).
 
 ``run()`` returns the table and ``store_results()`` writes it to
 ``validation/reference/speed_accuracy.csv`` (with provenance); ``plot()`` draws the chart.
@@ -98,9 +105,38 @@ def _filter_effect(model: str, n: int, options: dict) -> tuple[np.ndarray, float
     return h, t, 2 * f.size
 
 
+def _stored_rows(model: str, lref: np.ndarray, centres: np.ndarray, directory: Path):
+    """Rows of ``model`` from its stored fig6_cr10 levels: (label, max, rms, Hertz %, s/pos)."""
+    rows = []
+    for level, opts in cases.LEVELS[model].items():
+        if not compare.available("fig6_cr10", model, level, directory=directory):
+            continue
+        cols, meta = cases.load("fig6_cr10", model, level, directory=directory)
+        c, lv = compare._fig6_levels(cols)
+        keep = np.isin(np.round(centres, 9), np.round(c, 9))
+        err = lv - lref[keep]
+        try:
+            he = compare.hertz_errors(model, level, directory=directory)
+            hz = 100 * float(he["load_error"][0])
+        except (store.ReferenceDataError, FileNotFoundError):
+            hz = np.nan
+        label = ", ".join(f"{k} {v:g}" for k, v in opts.items())
+        rows.append(
+            (
+                f"{model}: {label} (stored, f_ND <= {c[-1]:.2g})",
+                float(np.max(np.abs(err))),
+                float(np.sqrt(np.mean(err**2))),
+                hz,
+                float(np.mean(cols["wall_time_s"])) / 2,
+            )
+        )
+    return rows
+
+
 def run(
     models=("window", "mattress", "remington", "boussinesq"),
     *,
+    stored=("fem",),
     directory: Path = store.REFERENCE_DIR,
     progress: bool = True,
 ) -> dict[str, np.ndarray]:
@@ -114,7 +150,7 @@ def run(
         ``seconds_per_position``; plus ``labels`` (list of "model: setting") and
         ``reference`` ("model/level").
     """
-    ref = compare.reference_for("fig6_cr10", directory=directory)
+    ref = compare.reference_for("fig6_cr10", directory=directory, complete=True)
     rcols, _ = cases.load("fig6_cr10", *ref, directory=directory)
     centres = bands.band_centres(0.1, 5.0)
     _, lref = bands.smooth_filter(rcols["f_nd"], rcols["H"], centres=centres)
@@ -137,10 +173,27 @@ def run(
                 out["seconds_per_position"].append(t / npos)
                 labels.append(f"{model}: {label}")
                 bar.update()
+    all_models = list(models)
+    for model in stored:
+        if model in all_models or model == ref[0]:
+            continue
+        rows = _stored_rows(model, lref, centres, Path(directory))
+        if not rows:
+            continue
+        mi = len(all_models)
+        all_models.append(model)
+        for si, (label, mx, rms, hz, t) in enumerate(rows):
+            out["model_index"].append(mi)
+            out["setting_index"].append(si)
+            out["max_error_dB"].append(mx)
+            out["rms_error_dB"].append(rms)
+            out["hertz_load_error_pct"].append(hz)
+            out["seconds_per_position"].append(t)
+            labels.append(label)
     res = {k: np.asarray(v, dtype=float) for k, v in out.items()}
     res["labels"] = labels
     res["reference"] = "/".join(ref)
-    res["models"] = list(models)
+    res["models"] = all_models
     return res
 
 
@@ -158,7 +211,14 @@ def store_results(
             "models": res["models"],
             "labels": res["labels"],
             "reference": res["reference"],
-            "settings": {m: [s[0] for s in SETTINGS[m]] for m in res["models"]},
+            "settings": {
+                m: [
+                    lab
+                    for lab, mi in zip(res["labels"], res["model_index"], strict=True)
+                    if int(mi) == i
+                ]
+                for i, m in enumerate(res["models"])
+            },
         },
         wall_time_s=wall_time_s,
         directory=directory,

@@ -7,7 +7,13 @@ magnitude better: banded filter effects within 0.3 dB (0.5 dB in the bands of a 
 dip, where the band level is below -15 dB and small absolute errors are large in dB),
 blocked forces within 0.2 %, smooth-Hertz load and approach within 1e-3 relative, and
 dipped-joint q within 3 um (0.1 % of the depth h = 3 mm) with its band filter effect
-within 0.5 dB.
+within 0.5 dB (the band level needs the whole profile: not checked for the
+finite-element reference, which covers the 25 positions across the cusp).
+
+The second reference (Boussinesq) shall agree with the first (finite elements) on every
+point the finite elements cover, to the same tolerances: this is the evidence that the
+Boussinesq reference can stand in where the finite elements are not affordable (Fig. 6
+above f_ND = 1.25, the dipped joint away from the cusp).
 """
 
 import numpy as np
@@ -83,7 +89,40 @@ def test_reference_converged(model, case, other, refdir):
 
         dq = np.max(np.abs(fine["q_m"] - coarse["q_m"]))
         assert dq <= 3e-6, dq
+        if not compare.covers(case, model):
+            return
         scene = Scene(wheel_radius=0.46, load=float(case.split("_")[1][:-2]) * 1e3)
         _, lf = _dipped_levels(fine, scene)
         _, lc = _dipped_levels(coarse, scene)
         assert np.nanmax(np.abs(lf - lc)) <= 0.5, np.round(lf - lc, 3)
+
+
+def _cross_cases():
+    return [c for c in cases.CASES if compare.available(c, "fem", "fine") and c != "hertz_smooth"]
+
+
+@pytest.mark.parametrize("case", _cross_cases())
+def test_boussinesq_agrees_with_the_finite_elements(case, refdir):
+    """On every point the finite-element reference covers, the Boussinesq reference (fine)
+    shall agree with it within the convergence tolerances (module docstring): forces
+    within 0.2 % (the FE issue asks 0.5 % where the slopes are small), band levels within
+    0.3 dB (0.5 dB in dip bands), dipped-joint q within 3 um."""
+    fe, _ = cases.load(case, "fem", "fine", directory=refdir)
+    bq, _ = cases.load(case, "boussinesq", "fine", directory=refdir)
+    if case.startswith("fig5"):
+        for col in ("F_crest_N", "F_trough_N"):
+            rel = np.abs(bq[col] / fe[col] - 1)
+            assert np.all(rel < 2e-3), (col, np.round(rel, 5))
+    elif case.startswith("fig6"):
+        c, lf = _fig6_levels(fe)
+        _, lb = _fig6_levels(bq, c)
+        tol = np.where(lf < -15.0, 0.5, 0.3)
+        assert np.all(np.abs(lb - lf) <= tol), (np.round(c, 2), np.round(lb - lf, 3))
+    else:
+        d = compare.dipped_point_comparison(
+            int(case.split("_")[1][:-2]),
+            "boussinesq",
+            directory=refdir,
+            reference=("fem", "fine"),
+        )
+        assert d["max_error_m"] <= 3e-6, np.round(1e6 * d["error_m"], 3)

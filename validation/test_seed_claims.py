@@ -2,49 +2,64 @@
 
 Each test states the claim and the tolerance. Where our converged numbers contradict the
 seed the test is an explicit strict expected failure carrying the measured figure.
-The reference of each case is the first stored of :data:`validation.compare.REFERENCES`
-(finite elements, else Boussinesq); the assertion messages name the one used.
+The Fig. 6 claims are checked against every stored reference (the finite-element
+reference over the bands it covers, f_ND 0.1-1.25, and the Boussinesq reference over all
+bands); the others use the first stored of :data:`validation.compare.REFERENCES` (for the
+dipped joint's band levels, the first covering the whole profile). The assertion messages
+name the reference used.
 """
 
 import numpy as np
 import pytest
 
-from validation import compare
+from validation import compare, store
+
+
+def _fig6_refs():
+    return compare.references_for("fig6_cr10", directory=store.REFERENCE_DIR) or [None]
+
 
 # the seed's Fig. 6 tolerances (section 5.1)
 MATTRESS_DB = 3.0
 WINDOW_DB = 4.0
 
 
-def test_mattress_within_3_dB_at_curvature_ratio_10(refdir):
+@pytest.mark.parametrize("ref", _fig6_refs(), ids=str)
+def test_mattress_within_3_dB_at_curvature_ratio_10(ref, refdir):
     """Seed 5.1: the 2-D mattress shall be within 3 dB of the reference in every
-    one-third-octave band of f_ND = 0.1...5 at curvature ratio 10."""
-    c = compare.fig6_comparison("10", "mattress", directory=refdir)
+    one-third-octave band of f_ND = 0.1...5 (that the reference covers) at curvature
+    ratio 10."""
+    c = compare.fig6_comparison("10", "mattress", directory=refdir, reference=ref)
     assert c.max_error_dB <= MATTRESS_DB, (
         f"mattress vs {c.reference}: max band error {c.max_error_dB:.2f} dB "
         f"(per band {np.round(c.error_dB, 2)})"
     )
 
 
-def test_window_within_4_dB_at_curvature_ratio_10(refdir):
+@pytest.mark.parametrize("ref", _fig6_refs(), ids=str)
+def test_window_within_4_dB_at_curvature_ratio_10(ref, refdir):
     """Seed 5.1: the rectangular window shall be within 4 dB of the reference in every band
-    at curvature ratio 10."""
-    c = compare.fig6_comparison("10", "window", directory=refdir)
+    (that the reference covers) at curvature ratio 10."""
+    c = compare.fig6_comparison("10", "window", directory=refdir, reference=ref)
     assert c.max_error_dB <= WINDOW_DB, (
         f"window vs {c.reference}: max band error {c.max_error_dB:.2f} dB"
     )
 
 
-def test_remington_deviates_by_up_to_about_10_dB(refdir):
+@pytest.mark.parametrize("ref", _fig6_refs(), ids=str)
+def test_remington_deviates_by_up_to_about_10_dB(ref, refdir):
     """Seed 5.1: Remington's analytical filter (alpha = 0.1) deviates from the reference by
     up to about 10 dB (accepted: a largest band error between 7 and 13 dB), with too much
-    attenuation at high f_ND (mean error above f_ND = 2 below -3 dB)."""
-    c = compare.fig6_comparison("10", "remington", directory=refdir)
+    attenuation at high f_ND (mean error above f_ND = 2 below -3 dB, checked where the
+    reference covers f_ND > 2)."""
+    c = compare.fig6_comparison("10", "remington", directory=refdir, reference=ref)
     assert 7.0 <= c.max_error_dB <= 13.0, (
-        f"remington vs {c.reference}: max band error {c.max_error_dB:.2f} dB"
+        f"remington vs {c.reference}: max band error {c.max_error_dB:.2f} dB "
+        f"(per band {np.round(c.error_dB, 2)})"
     )
     high = c.centres > 2.0
-    assert np.mean(c.error_dB[high]) < -3.0, np.round(c.error_dB, 2)
+    if high.any():
+        assert np.mean(c.error_dB[high]) < -3.0, np.round(c.error_dB, 2)
 
 
 def test_boussinesq_within_1p5_percent_of_hertz(refdir):

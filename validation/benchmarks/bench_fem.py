@@ -171,12 +171,13 @@ def cosine_profile(wavelength: float, amplitude: float, *, half_length: float = 
 
 def study_cosine(
     amplitudes=(5e-6, 10e-6, 25e-6),
-    resolutions=(4.0, 6.0),
+    resolutions=(6.0, 8.0),
 ) -> list[dict]:
     """Cosine ridges uniform in y at delta = 40 um from the mean plane, crest and trough.
 
-    Active-set flat-gap forces on two meshes; penalty and meshed-rough-surface forces on
-    the coarser mesh, each against the active-set flat-gap force on that mesh.
+    Active-set flat-gap forces on the two finest meshes; penalty and meshed-rough-surface
+    forces on the coarser of them, each against the active-set flat-gap force on that mesh;
+    the finest against the Boussinesq solver (resolution 32).
     """
     import fem
 
@@ -232,8 +233,13 @@ def study_dipped(
     extent: float = 15e-3,
     resolution: float = 6.0,
     independent_every: int = 5,
+    group_span: float = 1.0,
 ) -> list[dict]:
     """Equivalent roughness across the cusp at 50 kN in one sweep, against independent solves.
+
+    The sweep builds one mesh per ``group_span`` contact semi-lengths of positions and
+    warm-starts each position from the previous one (approach predicted, contact stiffness
+    carried over).
 
     The independent solves (fresh mesh, set-up and cold start each, zone sized for one
     position) are run at every ``independent_every``-th position; their mean cost times
@@ -245,7 +251,9 @@ def study_dipped(
     x, r = dipped_profile()
     pos = np.linspace(-extent, extent, n_positions)
     sw, wall, cpu = _timed(
-        lambda: fem.sweep(sc, x, r, positions=pos, mode="load", resolution=resolution)
+        lambda: fem.sweep(
+            sc, x, r, positions=pos, mode="load", resolution=resolution, group_span=group_span
+        )
     )
     q = sc.approach - sw.approach
     rows = [
@@ -270,6 +278,7 @@ def study_dipped(
         ind_q.append((i, sc.approach - res.approach))
     summary = {
         "positions": n_positions,
+        "meshes": sw.meshes,
         "dofs": sw.dofs,
         "sweep_wall_s": wall,
         "sweep_cpu_s": cpu,
