@@ -64,7 +64,15 @@ import numpy as np
 from filters import _validate as v
 from filters.scene import Scene
 
-from ._profile import contact_zone, is_even_about, is_even_in_y, shortest_wavelength
+from ._profile import (
+    SEARCH_HALF_WIDTH,
+    contact_zone,
+    is_even_about,
+    is_even_in_y,
+    search_offsets,
+    shortest_wavelength,
+    touch_height,
+)
 from ._profile import surface_function as _surface_function
 
 __all__ = [
@@ -210,12 +218,12 @@ def build_model(
     if symmetry == "auto":
         if not is_even_in_y(r, lateral):
             symmetry = "full"
-        elif pos.size == 1 and is_even_about(x, r, float(pos[0]), 6.0 * a, lateral):
+        elif pos.size == 1 and is_even_about(x, r, float(pos[0]), SEARCH_HALF_WIDTH * a, lateral):
             symmetry = "quarter"
         else:
             symmetry = "half"
     elif symmetry == "quarter" and (
-        pos.size != 1 or not is_even_about(x, r, float(pos[0]), 6.0 * a, lateral)
+        pos.size != 1 or not is_even_about(x, r, float(pos[0]), SEARCH_HALF_WIDTH * a, lateral)
     ):
         raise ValueError("symmetry='quarter' needs one position with roughness even about it")
     elif symmetry in ("quarter", "half") and not is_even_in_y(r, lateral):
@@ -296,9 +304,8 @@ def _predict(history, xc: float, lift: float, hertz_approach: float) -> float:
 
 def _lift(surface, xc: float, scene: Scene) -> float:
     """Height [m] at which the wheel at x_c first touches the rigid surface."""
-    a = scene.semi_length
-    s = np.linspace(-6.0 * a, 6.0 * a, 2401)
-    return float(np.max(surface(xc + s, np.zeros_like(s)) - s**2 / (2.0 * scene.wheel_radius)))
+    s = search_offsets(scene.semi_length)
+    return touch_height(s, surface(xc + s, np.zeros_like(s)), scene.wheel_radius)
 
 
 def sweep(

@@ -84,6 +84,34 @@ def is_even_in_y(r, lateral) -> bool:
     return bool(np.allclose(rr, rr[:, ::-1], rtol=0, atol=1e-9 * np.abs(rr).max()))
 
 
+#: Half-width of the search for the first touch of the wheel, in contact semi-lengths: a
+#: wheel bridging a tight trough touches its flanks up to about 7a from its centre.
+SEARCH_HALF_WIDTH = 12.0
+
+
+def search_offsets(a: float) -> np.ndarray:
+    """Offsets s [m] from the wheel centre searched for the first touch (+-12a)."""
+    return np.linspace(-SEARCH_HALF_WIDTH * a, SEARCH_HALF_WIDTH * a, 4801)
+
+
+def touch_height(s: np.ndarray, rx: np.ndarray, wheel_radius: float) -> float:
+    """Height [m] at which the wheel first touches the surface ``rx`` at offsets ``s``.
+
+    Raises ContactEdgeError when the first touch lies at the end of the searched range.
+    """
+    from filters.errors import ContactEdgeError
+
+    h = rx - s**2 / (2.0 * wheel_radius)
+    i = int(np.argmax(h))
+    if i in (0, s.size - 1):
+        raise ContactEdgeError(
+            f"the wheel first touches the surface {s[i]:.4g} m from its centre, at the end "
+            f"of the searched +-{SEARCH_HALF_WIDTH:g} a: the roughness is too steep or "
+            "too deep for this wheel"
+        )
+    return float(h[i])
+
+
 def contact_zone(
     scene: Scene,
     surface,
@@ -105,13 +133,21 @@ def contact_zone(
     rw, rt = scene.wheel_radius, scene.rail_radius
     lo, hi, yw = math.inf, -math.inf, b
     for xc in positions:
-        s = np.linspace(-6.0 * a, 6.0 * a, 2401)
+        s = search_offsets(a)
         rx = surface(xc + s, np.zeros_like(s))
-        lift = float(np.max(rx - s**2 / (2.0 * rw))) if constant_load else 0.0
+        lift = touch_height(s, rx, rw) if constant_load else 0.0
         over = approach + rx - s**2 / (2.0 * rw) - lift
         ov = over > 0
         if ov.any():
-            left, right = -s[ov].min(), s[ov].max()
+            # each overlap run is a contact patch about 0.8 of its length (Hertz: the
+            # contact radius is 1/sqrt(2) of the overlap radius), centred on the run: a
+            # wheel bridging a trough has two runs far from its centre
+            edges = np.flatnonzero(np.diff(np.concatenate([[0], ov.astype(np.int8), [0]])))
+            runs = edges.reshape(-1, 2)  # [start, stop) of each run
+            mid = 0.5 * (s[runs[:, 0]] + s[runs[:, 1] - 1])
+            half = 0.5 * (s[runs[:, 1] - 1] - s[runs[:, 0]])
+            left = float(-(mid - 0.8 * half).min()) / 0.8
+            right = float((mid + 0.8 * half).max()) / 0.8
             i = int(np.argmax(over))
             ymax = math.sqrt(2.0 * rt * float(over[i]))
             # local Hertz half-width across the rail where the overlap is deepest

@@ -582,6 +582,12 @@ class ContactModel:
             self.u.x.array.reshape(-1, 3)[:, 2] += shift / self.scale
             self.u.x.scatter_forward()
 
+    def _smallest_gap(self) -> float:
+        """Smallest gap [m] between the wheel and the deformed surface over the contact face."""
+        uz = self.scale * self.u.x.array[self.contact_dofs]
+        g = float((self._bound() - uz).min()) if uz.size else 1e300
+        return self.comm.allreduce(g, op=MPI.MIN)
+
     def _nonlinear_solve(self) -> tuple[int, int, float]:
         self._translate_guess()
         self._last_bound = self._bound()
@@ -797,8 +803,8 @@ class ContactModel:
                     k_est = secant
             if abs(err) <= load_rtol * load:
                 break
-            if f <= 0.0:
-                step = 0.5 * sc.with_load(load).approach
+            if f <= 0.0:  # no contact: close the smallest gap, then sink by delta_H/2
+                step = max(self._smallest_gap(), 0.0) + 0.5 * sc.with_load(load).approach
             else:
                 k = k_est if k_est is not None else sc.with_load(f).stiffness
                 step = -err / k

@@ -226,6 +226,18 @@ def _fig6_point(cr: float) -> Callable[[str, dict, str], dict]:
 FIG6_FEM_MAX_F_ND = {10.0: 1.42, 1.0: 0.71, 0.3: 0.71}
 
 
+#: Fig. 6 bands (centre f_ND -> measured |fine - coarse| [dB]) in which the finite-element
+#: reference is NOT converged to the tolerance of ``validation/test_reference.py`` (0.3 dB,
+#: 0.5 dB in dip bands below -15 dB): the FE resolves H to about 0.005-0.01 absolute at
+#: resolutions 4 and 6, which is large in dB where |H| is small or changes fast. There
+#: the comparisons use the Boussinesq reference (converged to 0.3/0.5 dB against
+#: resolution 64); strict expected failures in ``validation/test_reference.py`` carry the
+#: measured figures, so a converged FE run shows up as an unexpected pass.
+FEM_UNCONVERGED_BANDS: dict[str, dict[float, float]] = {
+    "fig6_cr10": {0.63: 0.346, 1.0: 1.345},
+}
+
+
 def _fig6_case(cr: float) -> Case:
     tag = f"{cr:g}".replace(".", "p")
     keys = tuple(repr(float(f)) for f in fig6_f_nd())

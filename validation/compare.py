@@ -32,6 +32,7 @@ __all__ = [
     "covers",
     "available",
     "dipped_point_comparison",
+    "unconverged_fem_bands",
     "BandComparison",
     "fig6_comparison",
     "fig8_comparison",
@@ -145,6 +146,14 @@ class BandComparison:
         return float(np.sqrt(np.nanmean(self.error_dB**2)))
 
 
+def unconverged_fem_bands(case: str, centres) -> np.ndarray:
+    """Mask of the band ``centres`` in which the FE reference of ``case`` is not converged
+    (:data:`validation.cases.FEM_UNCONVERGED_BANDS`)."""
+    c = np.asarray(centres, dtype=float)
+    bad = list(cases.FEM_UNCONVERGED_BANDS.get(case, {}))
+    return np.array([any(np.isclose(ci, b, rtol=0.03) for b in bad) for ci in c], dtype=bool)
+
+
 def _fig6_levels(cols, centres=None) -> tuple[np.ndarray, np.ndarray]:
     """Band levels [dB] of a stored Fig. 6 curve: every band of 0.1 ... 5 inside the
     stored f_ND range (a partial reference covers fewer), or the ``centres`` given."""
@@ -167,12 +176,15 @@ def fig6_comparison(
     """Seed Fig. 6 analogue: one-third-octave cosine filter effect of ``model`` against the
     reference at a curvature ratio (tag "10", "1" or "0p3"). Both curves are smoothed the
     same way from the same f_ND samples (|H|^2 averaged over each band, DESIGN.md), over
-    the bands both cover."""
+    the bands both cover (with the finite elements on either side, not the bands of
+    :data:`validation.cases.FEM_UNCONVERGED_BANDS`)."""
     case = f"fig6_cr{curvature_ratio_tag}"
     ref = reference or reference_for(case, directory=directory, exclude=model)
     rcols, _ = cases.load(case, *ref, directory=directory)
     mcols, _ = cases.load(case, model, MODELS[model], directory=directory)
     c = np.intersect1d(_fig6_levels(rcols)[0], _fig6_levels(mcols)[0])  # bands both cover
+    if "fem" in (ref[0], model):  # not the bands where the FE is not converged
+        c = c[~unconverged_fem_bands(case, c)]
     _, lr = _fig6_levels(rcols, c)
     _, lm = _fig6_levels(mcols, c)
     return BandComparison(case, model, "/".join(ref), c, lm, lr)

@@ -172,12 +172,16 @@ def cosine_profile(wavelength: float, amplitude: float, *, half_length: float = 
 def study_cosine(
     amplitudes=(5e-6, 10e-6, 25e-6),
     resolutions=(6.0, 8.0),
+    wavelengths=(15.92e-3, None),
+    rough: bool = True,
 ) -> list[dict]:
     """Cosine ridges uniform in y at delta = 40 um from the mean plane, crest and trough.
 
     Active-set flat-gap forces on the two finest meshes; penalty and meshed-rough-surface
     forces on the coarser of them, each against the active-set flat-gap force on that mesh;
-    the finest against the Boussinesq solver (resolution 32).
+    the finest against the Boussinesq solver (resolution 32). ``wavelengths`` [m] (None:
+    3a); the amplitudes [m] and resolutions (elements per a) as given; ``rough=False``
+    skips the meshed-rough-surface solves.
     """
     import fem
 
@@ -188,7 +192,8 @@ def study_cosine(
         from filters import boussinesq
     except ImportError:
         boussinesq = None
-    for lam in (15.92e-3, 3 * a):
+    for lam in wavelengths:
+        lam = 3 * a if lam is None else lam  # None: 3a
         for amp in amplitudes:
             x, r = cosine_profile(lam, amp)
             for where, xc in (("crest", 0.0), ("trough", lam / 2)):
@@ -202,14 +207,16 @@ def study_cosine(
                     row[f"F_res{n:g}_N"] = res.force
                     row[f"cpu_res{n:g}_s"] = cpu
                     row["dofs"] = res.dofs
-                row["mesh_diff"] = forces[-1] / forces[-2] - 1.0
+                if len(forces) >= 2:
+                    row["mesh_diff"] = forces[-1] / forces[-2] - 1.0
                 # penalty and meshed rough surface on the coarser mesh, against the
                 # active-set flat-gap solution on that same mesh
                 n0 = resolutions[0]
                 pen = fem.solve(sc, x, r, position=xc, resolution=n0, method="penalty")
                 row["penalty_vs_active"] = pen.force / forces[0] - 1.0
-                rough = fem.solve(sc, x, r, position=xc, resolution=n0, geometry="rough")
-                row["rough_vs_flat"] = rough.force / forces[0] - 1.0
+                if rough:
+                    rs = fem.solve(sc, x, r, position=xc, resolution=n0, geometry="rough")
+                    row["rough_vs_flat"] = rs.force / forces[0] - 1.0
                 if boussinesq is not None:
                     try:
                         fb = boussinesq.blocked_force(sc, x, r, positions=[xc])[0]
