@@ -398,6 +398,19 @@ def _fig2(ctx: _Ctx) -> str:
             )
         except Exception as exc:  # noqa: BLE001
             body += _failed("Fig. 2 summary table", exc)
+    if (d / "fem_bands.csv").exists():
+        try:
+            fb = fig2_random.load_fem_bands(d)
+            rows = [[_num(v, ".2f") for v in row] for row in zip(*fb.values(), strict=True)]
+            body += (
+                "<h3>Finite-element band check (fem_bands.csv)</h3><p>A short periodic "
+                "realisation carrying only the 2.5-4 kHz bands (same spectrum and lateral "
+                "coherence, 7 lines), filtered by every model and by the FE at two mesh "
+                "resolutions at 16 wheel positions covering one period: filter effect [dB] "
+                "per band.</p>" + _table([_e(k) for k in fb], rows, "num")
+            )
+        except Exception as exc:  # noqa: BLE001
+            body += _failed("Fig. 2 FE band check", exc)
     return body
 
 

@@ -322,7 +322,18 @@ def accuracy_table(*, directory: Path = store.REFERENCE_DIR) -> list[dict]:
     from whatever is stored. Every stored reference of a case gets its rows."""
     rows = []
 
-    def add(model, level, case, reference, max_db, rms_db, force_pct, per_point, q_um=np.nan):
+    def add(
+        model,
+        level,
+        case,
+        reference,
+        per_point,
+        *,
+        max_db=np.nan,
+        rms_db=np.nan,
+        force_pct=np.nan,
+        q_um=np.nan,
+    ):
         cols, _ = cases.load(case, model, level, directory=directory)
         rows.append(
             {
@@ -349,26 +360,14 @@ def accuracy_table(*, directory: Path = store.REFERENCE_DIR) -> list[dict]:
                         level,
                         case,
                         c.reference,
-                        c.max_error_dB,
-                        c.rms_error_dB,
-                        np.nan,
                         per_point,
+                        max_db=c.max_error_dB,
+                        rms_db=c.rms_error_dB,
                     )
                 else:
-                    d = dipped_point_comparison(
-                        int(case.split("_")[1][:-2]), model, directory=directory, reference=ref
-                    )
-                    add(
-                        model,
-                        level,
-                        case,
-                        d["reference"],
-                        np.nan,
-                        np.nan,
-                        np.nan,
-                        per_point,
-                        1e6 * d["max_error_m"],
-                    )
+                    load_kn = int(case.split("_")[1][:-2])
+                    d = dipped_point_comparison(load_kn, model, directory=directory, reference=ref)
+                    add(model, level, case, d["reference"], per_point, q_um=1e6 * d["max_error_m"])
         case = "fig5_load_amplitude"
         if not available(case, model, level, directory=directory):
             continue
@@ -376,14 +375,7 @@ def accuracy_table(*, directory: Path = store.REFERENCE_DIR) -> list[dict]:
             d = fig5_comparison(model, directory=directory, reference=ref)
             err = np.concatenate([d["crest_error"], d["trough_error"]])
             add(
-                model,
-                level,
-                case,
-                d["reference"],
-                np.nan,
-                np.nan,
-                float(100 * np.nanmax(np.abs(err))),
-                2,
+                model, level, case, d["reference"], 2, force_pct=float(100 * np.nanmax(np.abs(err)))
             )
     return rows
 

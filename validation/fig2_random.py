@@ -124,6 +124,18 @@ class Fig2Result:
         return self.effect[model].mean(axis=0)
 
 
+#: Models that take the centre line only (the others take the 2-D map).
+LINE_MODELS = ("mattress", "window", "remington")
+
+
+def _equivalent_roughness(name, mod, scene, xe, re, y, pos, kw) -> np.ndarray:
+    """q [m] of model ``name`` at ``pos``: the centre line for the line models, else the
+    2-D map of every line."""
+    if name in LINE_MODELS:
+        return mod.equivalent_roughness(scene, xe, re[:, y.size // 2].copy(), positions=pos, **kw)
+    return mod.equivalent_roughness(scene, xe, re, positions=pos, lateral=y, **kw)
+
+
 def compute(
     *,
     realisations: int = 6,
@@ -222,10 +234,7 @@ def compute(
             if name == "boussinesq":
                 kw["resolution"] = boussinesq_resolution
             t0 = time.perf_counter()
-            if name in ("mattress", "window", "remington"):
-                q = mod.equivalent_roughness(scene, xe, re[:, centre].copy(), positions=pos, **kw)
-            else:
-                q = mod.equivalent_roughness(scene, xe, re, positions=pos, lateral=y, **kw)
+            q = _equivalent_roughness(name, mod, scene, xe, re, y, pos, kw)
             timings[name] += time.perf_counter() - t0
             _, eff = bands.filter_effect(
                 xe, re[:, centre], q, positions=pos, axis="frequency", speed=speed, centres=centres
@@ -329,10 +338,7 @@ def compute_fem_bands(
         if name.startswith("fem"):
             kw["progress"] = progress
         t0 = time.perf_counter()
-        if name in ("mattress", "window", "remington"):
-            q = mod.equivalent_roughness(scene, xe, re[:, centre].copy(), positions=pos, **kw)
-        else:
-            q = mod.equivalent_roughness(scene, xe, re, positions=pos, lateral=y, **kw)
+        q = _equivalent_roughness(name, mod, scene, xe, re, y, pos, kw)
         timings[name] = time.perf_counter() - t0
         _, eff = bands.filter_effect(
             xe, re[:, centre], q, positions=pos, axis="frequency", speed=speed, centres=centres

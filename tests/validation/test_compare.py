@@ -49,13 +49,16 @@ def partial_ref(tmp_path):
 
 def test_fig6_against_a_partial_reference_uses_its_bands(partial_ref):
     """Against a reference covering f_ND <= 1.41 the Fig. 6 comparison shall use the 12
-    bands 0.1-1.25 only, with the reference's own band levels (zero error for the model
-    it copies) and the other model's levels smoothed from the same samples."""
+    bands 0.1-1.25 only, less the bands where the FE is declared unconverged, with the
+    reference's own band levels (zero error for the model it copies) and the other
+    model's levels smoothed from the same samples."""
     assert not compare.covers("fig6_cr10", "fem")
     assert compare.reference_for("fig6_cr10", directory=partial_ref) == ("fem", "fine")
     m = compare.fig6_comparison("10", "mattress", directory=partial_ref)
-    assert m.reference == "fem/fine" and m.centres.size == 12
-    assert_allclose(m.centres, bands.band_centres(0.1, 1.25))
+    allc = bands.band_centres(0.1, 1.25)
+    expected = allc[~compare.unconverged_fem_bands("fig6_cr10", allc)]
+    assert m.reference == "fem/fine" and expected.size == 12 - 2
+    assert_allclose(m.centres, expected)
     assert_allclose(m.error_dB, 0.0, atol=1e-12)
     w = compare.fig6_comparison("10", "window", directory=partial_ref)
     wc, _ = cases.load("fig6_cr10", "window", "default")
