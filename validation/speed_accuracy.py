@@ -123,14 +123,14 @@ def _stored_rows(model: str, lref: np.ndarray, centres: np.ndarray, directory: P
         label = ", ".join(f"{k} {v:g}" for k, v in opts.items())
         rows.append(
             (
-                f"{model}: {label} (stored, f_ND <= {c[-1]:.2g})",
+                f"{model}: {label} (stored, bands to {c[-1]:.3g})",
                 float(np.max(np.abs(err))),
                 float(np.sqrt(np.mean(err**2))),
                 hz,
                 float(np.mean(cols["wall_time_s"])) / 2,
             )
         )
-    return rows
+    return sorted(rows, key=lambda row: row[-1])  # cheapest first, as the live settings
 
 
 def run(
