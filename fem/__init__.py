@@ -331,9 +331,9 @@ def sweep(
     group share one mesh (refined over the group only), its compiled forms and the
     previous solution as the starting guess; a lone position gets the smallest model its
     symmetry allows (a quarter model on a crest or trough). At constant load the approach
-    of each position is predicted from the previous ones (the lift of the wheel on the
-    local surface plus the extrapolated elastic part) and the load balance starts from the
-    previous position's measured contact stiffness.
+    of each position is predicted from the previous ones of its group (the extrapolated
+    elastic part minus the lift of the wheel on the local surface) and the load balance
+    starts from the previous position's measured contact stiffness.
 
     Parameters
     ----------
