@@ -146,8 +146,8 @@ def contact_zone(
             runs = edges.reshape(-1, 2)  # [start, stop) of each run
             mid = 0.5 * (s[runs[:, 0]] + s[runs[:, 1] - 1])
             half = 0.5 * (s[runs[:, 1] - 1] - s[runs[:, 0]])
-            left = float(-(mid - 0.8 * half).min()) / 0.8
-            right = float((mid + 0.8 * half).max()) / 0.8
+            left = float(-(mid - 0.8 * half).min())  # contact extents from x_c
+            right = float((mid + 0.8 * half).max())
             i = int(np.argmax(over))
             ymax = math.sqrt(2.0 * rt * float(over[i]))
             # local Hertz half-width across the rail where the overlap is deepest
@@ -167,8 +167,8 @@ def contact_zone(
                 ymax = h.semi_width / 0.8
         else:
             left = right = ymax = 0.0
-        left = margin * max(a, 0.8 * left)
-        right = margin * max(a, 0.8 * right)
+        left = margin * max(a, left)
+        right = margin * max(a, right)
         lo, hi = min(lo, xc - left), max(hi, xc + right)
         yw = max(yw, 0.8 * ymax)
     return (lo, hi), margin * max(b, yw)

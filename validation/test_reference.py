@@ -25,6 +25,15 @@ from validation.compare import _dipped_levels, _fig6_levels
 REFERENCE_MODELS = ("fem", "boussinesq")
 
 
+def _fig6_within(case, model, c, level, other):
+    """Per band: |level - other| within 0.3 dB (0.5 dB where level < -15 dB), or a band
+    declared FE-unconverged (checked by its own expected failure) when FE is involved."""
+    ok = np.abs(level - other) <= np.where(level < -15.0, 0.5, 0.3)
+    if model == "fem":
+        ok |= compare.unconverged_fem_bands(case, c)
+    return ok
+
+
 def test_every_case_has_a_reference(refdir):
     """Every reference case shall be stored for at least one reference model."""
     missing = []
@@ -82,10 +91,7 @@ def test_reference_converged(model, case, other, refdir):
     elif case.startswith("fig6"):
         c, lf = _fig6_levels(fine)
         _, lc = _fig6_levels(coarse, c)
-        tol = np.where(lf < -15.0, 0.5, 0.3)
-        ok = np.abs(lf - lc) <= tol
-        if model == "fem":  # the bands declared unconverged have their own xfail test
-            ok |= compare.unconverged_fem_bands(case, c)
+        ok = _fig6_within(case, model, c, lf, lc)
         assert np.all(ok), (np.round(c, 2), np.round(lf - lc, 3))
     else:
         from filters.scene import Scene
@@ -119,8 +125,7 @@ def test_boussinesq_agrees_with_the_finite_elements(case, refdir):
     elif case.startswith("fig6"):
         c, lf = _fig6_levels(fe)
         _, lb = _fig6_levels(bq, c)
-        tol = np.where(lf < -15.0, 0.5, 0.3)
-        ok = (np.abs(lb - lf) <= tol) | compare.unconverged_fem_bands(case, c)
+        ok = _fig6_within(case, "fem", c, lf, lb)
         assert np.all(ok), (np.round(c, 2), np.round(lb - lf, 3))
     else:
         d = compare.dipped_point_comparison(
