@@ -59,7 +59,7 @@ from pathlib import Path
 
 import numpy as np
 
-from filters import Scene, bands, random_field
+from filters import Scene, _validate, bands, random_field
 from filters._io import write_atomic
 from filters.models import get_model
 from filters.roughness import load_spectrum
@@ -194,8 +194,12 @@ def compute(
     -------
     Fig2Result
     """
-    if lines < 5 or lines % 2 == 0:
-        raise ValueError(f"lines must be odd and >= 5, got {lines!r}")
+    _check_common(lines, 5, half_width, alpha, speed, boussinesq_resolution)
+    realisations = _count("realisations", realisations, 1)
+    _validate.positive("length", length)
+    _validate.positive("dx", dx)
+    _validate.in_range("f_lo", f_lo, 0.0, _validate.positive("f_hi", f_hi))
+    boussinesq_step = _count("boussinesq_step", boussinesq_step, 1)
     scene = Scene(wheel_radius=WHEEL_RADIUS, rail_radius=WHEEL_RADIUS, load=LOAD)
     a = scene.semi_length
     n = int(round(length / dx))
@@ -273,6 +277,25 @@ def compute(
 FEM_BANDS_HZ = (2500.0, 3150.0, 4000.0)
 
 
+def _count(name: str, value, minimum: int) -> int:
+    """Return ``value`` after checking it is an integer >= ``minimum``."""
+    if isinstance(value, bool) or not isinstance(value, int | np.integer):
+        raise TypeError(f"{name} must be an integer, got {type(value).__name__}")
+    if value < minimum:
+        raise ValueError(f"{name} must be >= {minimum}, got {value}")
+    return int(value)
+
+
+def _check_common(lines, min_lines, half_width, alpha, speed, boussinesq_resolution) -> None:
+    """Check the arguments :func:`compute` and :func:`compute_fem_bands` share."""
+    if _count("lines", lines, min_lines) % 2 == 0:
+        raise ValueError(f"lines must be odd (a line on the centre y = 0), got {lines}")
+    _validate.positive("half_width", half_width)
+    _validate.positive("alpha", alpha)
+    _validate.positive("speed", speed)
+    _validate.positive("boussinesq_resolution", boussinesq_resolution)
+
+
 def compute_fem_bands(
     *,
     bands_hz=FEM_BANDS_HZ,
@@ -305,6 +328,20 @@ def compute_fem_bands(
     Fig2Result
         ``effect`` has one row per model and, for the FE, ``fem_res<N>`` per resolution.
     """
+    bands_hz = _validate.finite_array("bands_hz", bands_hz)
+    for f in bands_hz:
+        _validate.positive("bands_hz", f)
+    wavelengths_per_period = _count("wavelengths_per_period", wavelengths_per_period, 1)
+    samples = _count("samples", samples, 16)
+    position_step = _count("position_step", position_step, 1)
+    if samples % position_step:
+        raise ValueError(
+            f"position_step must divide samples ({samples}) so the positions cover one period "
+            f"evenly, got {position_step}"
+        )
+    _check_common(lines, 3, half_width, alpha, speed, boussinesq_resolution)
+    for r in fem_resolutions:
+        _validate.positive("fem_resolutions", r)
     scene = Scene(wheel_radius=WHEEL_RADIUS, rail_radius=WHEEL_RADIUS, load=LOAD)
     a = scene.semi_length
     centres = bands.band_centres(min(bands_hz), max(bands_hz))

@@ -82,3 +82,38 @@ def test_stored_reference_shows_the_documented_divergence():
     d = res.mean("mattress") - res.mean("dprs")
     assert np.all(np.abs(d[res.frequency <= 1600]) <= 1.3)
     assert np.all(d[res.frequency >= 6000] > 4.0)
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        ({"lines": 6}, "lines must be odd"),
+        ({"lines": 1}, "lines must be >= 3"),
+        ({"samples": 224, "position_step": 15}, "position_step must divide samples"),
+        ({"half_width": -9e-3}, "half_width must be > 0"),
+        ({"speed": float("nan")}, "speed must be finite"),
+        ({"alpha": 0.0}, "alpha must be > 0"),
+        ({"bands_hz": (2500.0, -1.0)}, "bands_hz must be > 0"),
+        ({"wavelengths_per_period": 0}, "wavelengths_per_period must be >= 1"),
+        ({"fem_resolutions": (0.0,)}, "fem_resolutions must be > 0"),
+    ],
+)
+def test_fem_bands_rejects_bad_arguments(kwargs, match):
+    """Bad arguments to the FE band check raise, naming the parameter, before any solve."""
+    with pytest.raises(ValueError, match=match):
+        fig2.compute_fem_bands(**kwargs)
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        ({"lines": 3}, "lines must be >= 5"),
+        ({"realisations": 0}, "realisations must be >= 1"),
+        ({"f_lo": 6000.0, "f_hi": 5000.0}, "f_lo must be in"),
+        ({"dx": 0.0}, "dx must be > 0"),
+    ],
+)
+def test_compute_rejects_bad_arguments(kwargs, match):
+    """Bad arguments to the Fig. 2 analogue raise, naming the parameter."""
+    with pytest.raises(ValueError, match=match):
+        fig2.compute(**{**SMALL, **kwargs})
