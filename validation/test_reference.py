@@ -13,7 +13,8 @@ finite-element reference, which covers the 25 positions across the cusp).
 The second reference (Boussinesq) shall agree with the first (finite elements) on every
 point the finite elements cover, to the same tolerances: this is the evidence that the
 Boussinesq reference can stand in where the finite elements are not affordable (Fig. 6
-above f_ND = 1.25, the dipped joint away from the cusp).
+above the 1.25 band at curvature ratio 10 and above the 0.63 band at 1 and 0.3, the
+dipped joint away from the cusp).
 """
 
 import numpy as np
