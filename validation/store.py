@@ -214,9 +214,15 @@ def read(
     directory = Path(directory)
     csv_path, json_path = directory / f"{case}.csv", directory / f"{case}.json"
     if not csv_path.exists() or not json_path.exists():
+        parts = case.split("__")
+        args = (
+            f"--case {parts[0]} --model {parts[1]} --level {parts[2]}"
+            if len(parts) == 3
+            else f"--case {case}"
+        )
         raise ReferenceDataError(
             f"reference case {case!r} is missing in {directory}: regenerate it with "
-            f"'contact-filters reference generate --case {case}'"
+            f"'contact-filters reference generate {args}'"
         )
     raw = csv_path.read_bytes()
     meta = json.loads(json_path.read_text())

@@ -51,6 +51,12 @@ def test_missing_case_names_the_command(tmp_path):
     """Reading a case that was never generated shall say how to generate it."""
     with pytest.raises(store.ReferenceDataError, match="reference generate --case nope"):
         store.read("nope", directory=tmp_path)
+    # a case__model__level file stem maps onto the generator's three options
+    with pytest.raises(
+        store.ReferenceDataError,
+        match="reference generate --case fig5_load_amplitude --model fem --level coarse'",
+    ):
+        store.read("fig5_load_amplitude__fem__coarse", directory=tmp_path)
 
 
 def test_checkpoint_resumes_and_survives_a_torn_line(tmp_path):
