@@ -16,7 +16,8 @@ Cases (issue 5; seed Figs 5, 6, 8):
     constant load, H = (q_crest - q_trough)/(2A). The finite-element reference takes the
     37 values up to f_ND = 1.41 (the 0.1 to 1.25 bands) at CR 10 and the 28 up to 0.71
     (the 0.1 to 0.63 bands) at CR 1 and 0.3, with its smooth solve on the same mesh
-    subtracted.
+    subtracted; at CR 10 its finer level (resolution 8) takes only the 8 values in the
+    0.63 and 1.0 bands, where it converges slowest (:data:`FIG6_FEM_FINER_BANDS`).
 ``dipped_25kN``, ``dipped_50kN``, ``dipped_100kN``
     Dipped joint (Eq. 16, h = 3 mm, l = 0.5 m) at constant load: q across the whole
     profile, |x_c| <= 0.55 m, spacing a/8. The finite-element reference takes the 25
@@ -37,7 +38,7 @@ from pathlib import Path
 
 import numpy as np
 
-from filters import analysis, roughness
+from filters import analysis, bands, roughness
 from filters.models import get_model
 from filters.scene import Scene
 
@@ -89,6 +90,10 @@ class Case:
         (the finite-element reference; each subset is stated in the case description).
     model_options : dict
         Model name -> options every level of that model uses for this case.
+    level_subsets : dict
+        (model, level) -> the keys that level computes, where a level is only run where
+        it is needed (the finite elements at "finer": the bands the fine level
+        converges slowest in, :data:`FIG6_FEM_FINER_BANDS`).
     """
 
     name: str
@@ -99,10 +104,18 @@ class Case:
     parameters: dict = field(default_factory=dict)
     subsets: dict = field(default_factory=dict)
     model_options: dict = field(default_factory=dict)
+    level_subsets: dict = field(default_factory=dict)
 
-    def keys_for(self, model: str) -> tuple[str, ...]:
-        """The keys ``model`` computes (all of them unless a subset is declared)."""
+    def keys_for(self, model: str, level: str | None = None) -> tuple[str, ...]:
+        """The keys ``model`` computes at ``level`` (all of them unless a subset is
+        declared for the model or for that level)."""
+        if (model, level) in self.level_subsets:
+            return tuple(self.level_subsets[(model, level)])
         return tuple(self.subsets.get(model, self.keys))
+
+    def partial_level(self, model: str, level: str) -> bool:
+        """True when ``level`` covers fewer keys than ``model``'s other levels."""
+        return (model, level) in self.level_subsets
 
 
 def _scene_dict(s: Scene) -> dict:
@@ -189,7 +202,6 @@ def _fig5_case() -> Case:
 # --- Fig. 6 ----------------------------------------------------------------------------
 def fig6_f_nd(points_per_band: int = 3) -> np.ndarray:
     """f_ND samples of the Fig. 6 cases: log-equal steps over the bands 0.1 ... 5."""
-    from filters import bands
 
     c = bands.band_centres(0.1, 5.0)
     lo, hi = bands.band_edges(c)
@@ -226,21 +238,44 @@ def _fig6_point(cr: float) -> Callable[[str, dict, str], dict]:
 FIG6_FEM_MAX_F_ND = {10.0: 1.42, 1.0: 0.71, 0.3: 0.71}
 
 
-#: Fig. 6 bands (centre f_ND -> measured |fine - coarse| [dB]) in which the finite-element
-#: reference is NOT converged to the tolerance of ``validation/test_reference.py`` (0.3 dB,
-#: 0.5 dB in dip bands below -15 dB): the FE resolves H to about 0.005-0.01 absolute at
-#: resolutions 4 and 6, which is large in dB where |H| is small or changes fast. There
-#: the comparisons use the Boussinesq reference (converged to 0.3/0.5 dB against
-#: resolution 64); strict expected failures in ``validation/test_reference.py`` carry the
-#: measured figures, so a converged FE run shows up as an unexpected pass.
+#: Fig. 6 bands (centre f_ND -> measured |fine - partner| [dB], the partner being the
+#: finest other FE level stored in the band) in which the finite-element reference is NOT
+#: converged to the tolerance of ``validation/test_reference.py`` (0.3 dB, 0.5 dB in dip
+#: bands below -15 dB). In the 1.0 band at CR 10 (the filter notch, -22 dB) resolutions 6
+#: and 8 differ by 0.632 dB (4 and 6 by 1.345 dB): H there is about 0.04-0.12 and the FE
+#: resolves it to about 0.005-0.01. Resolution 8 agrees with the Boussinesq reference
+#: within 0.02 dB in that band, and the comparisons use the Boussinesq reference there;
+#: a strict expected failure in ``validation/test_reference.py`` carries the figure, so a
+#: converged FE run shows up as an unexpected pass. (The 0.63 band, 0.346 dB between
+#: resolutions 4 and 6, is converged: 6 and 8 differ by 0.081 dB.)
 FEM_UNCONVERGED_BANDS: dict[str, dict[float, float]] = {
-    "fig6_cr10": {0.63: 0.346, 1.0: 1.345},
+    "fig6_cr10": {1.0: 0.632},
 }
+
+
+#: Fig. 6 bands (by curvature ratio) the finite elements also compute at the "finer"
+#: level (resolution 8): the bands where resolutions 4 and 6 differ most, so the fine
+#: level is checked against a finer one where it converges slowest. Only the f_ND points
+#: inside these bands (edges included) are computed at that level.
+FIG6_FEM_FINER_BANDS: dict[float, tuple[float, ...]] = {10.0: (0.63, 1.0)}
+
+
+def _keys_in_bands(keys: tuple[str, ...], nominal) -> tuple[str, ...]:
+    """The keys (f_ND) inside the one-third-octave bands of the ``nominal`` centres,
+    band edges included (the band average uses the samples on its edges)."""
+    exact = bands.band_centres(0.1, 5.0)
+    exact = exact[[np.argmin(np.abs(np.log(exact / c))) for c in nominal]]
+    lo, hi = bands.band_edges(exact)
+    eps = 1e-9
+    return tuple(
+        k for k in keys if np.any((lo * (1 - eps) <= float(k)) & (float(k) <= hi * (1 + eps)))
+    )
 
 
 def _fig6_case(cr: float) -> Case:
     tag = f"{cr:g}".replace(".", "p")
     keys = tuple(repr(float(f)) for f in fig6_f_nd())
+    finer = FIG6_FEM_FINER_BANDS.get(cr)
     return Case(
         f"fig6_cr{tag}",
         f"cosine at curvature ratio {cr:g}, delta0 = 40 um: q at "
@@ -254,6 +289,7 @@ def _fig6_case(cr: float) -> Case:
         # q of a few nm: the smooth solve on the same mesh cancels the discretisation's
         # smooth error, and the load balance must fix the approach to 0.01 nm
         model_options={"fem": {"smooth_offset": True, "load_rtol": 1e-7}},
+        level_subsets={("fem", "finer"): _keys_in_bands(keys, finer)} if finer else {},
     )
 
 
@@ -379,7 +415,7 @@ def generate(
         )
     c = CASES[case]
     options = {**c.model_options.get(model, {}), **LEVELS[model][level]}
-    keys = c.keys_for(model)
+    keys = c.keys_for(model, level)
     if model == "fem":
         options.setdefault("progress", False)
     stem = file_stem(case, model, level)

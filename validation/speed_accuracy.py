@@ -14,7 +14,8 @@ position [s]. Settings:
 - Boussinesq: cells per Hertz semi-axis (``resolution``);
 - FE: elements per contact semi-length (``resolution``), when requested live (slow);
   by default its rows come from the stored ``fig6_cr10`` finite-element levels (coarse,
-  fine, finer), over the bands they cover (f_ND 0.1 ... 1.25), with the wall time per
+  fine; not the finer level, run in two bands only), over the bands they cover (f_ND
+  0.1 ... 1.25), with the wall time per
   position the generation recorded (two generations sharing the two cores).
 
 The reference is the first stored that covers every band (``complete=True``: the
@@ -111,6 +112,8 @@ def _stored_rows(model: str, lref: np.ndarray, centres: np.ndarray, directory: P
     for level, opts in cases.LEVELS[model].items():
         if not compare.available("fig6_cr10", model, level, directory=directory):
             continue
+        if cases.CASES["fig6_cr10"].partial_level(model, level):
+            continue  # a level run only in a few bands (FE finer): no row of its own
         cols, meta = cases.load("fig6_cr10", model, level, directory=directory)
         c, lv = compare._fig6_levels(cols)
         keep = np.isin(np.round(centres, 9), np.round(c, 9))

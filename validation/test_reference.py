@@ -20,10 +20,42 @@ dipped joint away from the cusp).
 import numpy as np
 import pytest
 
+from filters import bands
 from validation import cases, compare, store
 from validation.compare import _dipped_levels, _fig6_levels
 
 REFERENCE_MODELS = ("fem", "boussinesq")
+
+
+def _fig6_partner_levels(case, model, refdir, others=("finer", "coarse"), fine=None):
+    """Fig. 6 band levels of ``fine`` (default: ``model``'s fine level), and per band
+    those of the first of ``model``'s ``others`` levels stored that holds every sample of
+    ``fine`` in that band (a partial level covers a few bands).
+
+    Returns (centres, fine levels, partner levels (NaN: none), partner level names)."""
+    if fine is None:
+        fine, _ = cases.load(case, model, "fine", directory=refdir)
+    c, lf = _fig6_levels(fine)
+    lo, hi = bands.band_edges(c)
+    ff = np.asarray(fine["f_nd"], dtype=float)
+    lp = np.full_like(lf, np.nan)
+    used = np.full(c.shape, "", dtype=object)
+    for other in others:
+        if not compare.available(case, model, other, directory=refdir):
+            continue
+        cols, _ = cases.load(case, model, other, directory=refdir)
+        fo = np.round(np.asarray(cols["f_nd"], dtype=float), 9)
+        has = np.array(
+            [
+                np.isin(np.round(ff[(ff >= a * (1 - 1e-9)) & (ff <= b * (1 + 1e-9))], 9), fo).all()
+                for a, b in zip(lo, hi)
+            ]
+        )
+        sel = has & np.isnan(lp)
+        if sel.any():
+            lp[sel] = _fig6_levels(cols, c[sel])[1]
+            used[sel] = other
+    return c, lf, lp, used
 
 
 def _fig6_within(case, model, c, level, other):
@@ -78,7 +110,8 @@ def _stored_pairs():
 @pytest.mark.parametrize(("model", "case", "other"), _stored_pairs())
 def test_reference_converged(model, case, other, refdir):
     """The fine level of a reference model shall agree with its finer (else coarse) level
-    within the stated tolerance (module docstring)."""
+    within the stated tolerance (module docstring); a Fig. 6 band against the finest
+    other level that covers it (the FE finer level covers two bands only)."""
     fine, _ = cases.load(case, model, "fine", directory=refdir)
     coarse, _ = cases.load(case, model, other, directory=refdir)
     if case == "hertz_smooth":
@@ -90,10 +123,10 @@ def test_reference_converged(model, case, other, refdir):
             rel = np.abs(fine[col] / coarse[col] - 1)
             assert np.all(rel < 2e-3), (col, rel)
     elif case.startswith("fig6"):
-        c, lf = _fig6_levels(fine)
-        _, lc = _fig6_levels(coarse, c)
-        ok = _fig6_within(case, model, c, lf, lc)
-        assert np.all(ok), (np.round(c, 2), np.round(lf - lc, 3))
+        c, lf, lp, used = _fig6_partner_levels(case, model, refdir)
+        assert not np.isnan(lp).any(), ("bands no other level covers", c[np.isnan(lp)])
+        ok = _fig6_within(case, model, c, lf, lp)
+        assert np.all(ok), (np.round(c, 2), np.round(lf - lp, 3), used)
     else:
         from filters.scene import Scene
 
@@ -116,7 +149,8 @@ def test_boussinesq_agrees_with_the_finite_elements(case, refdir):
     """On every point the finite-element reference covers, the Boussinesq reference (fine)
     shall agree with it within the convergence tolerances (module docstring): forces
     within 0.2 % (the FE issue asks 0.5 % where the slopes are small), band levels within
-    0.3 dB (0.5 dB in dip bands), dipped-joint q within 3 um."""
+    0.3 dB (0.5 dB in dip bands; against the finest FE level stored in the band),
+    dipped-joint q within 3 um."""
     fe, _ = cases.load(case, "fem", "fine", directory=refdir)
     bq, _ = cases.load(case, "boussinesq", "fine", directory=refdir)
     if case.startswith("fig5"):
@@ -124,10 +158,14 @@ def test_boussinesq_agrees_with_the_finite_elements(case, refdir):
             rel = np.abs(bq[col] / fe[col] - 1)
             assert np.all(rel < 2e-3), (col, np.round(rel, 5))
     elif case.startswith("fig6"):
-        c, lf = _fig6_levels(fe)
-        _, lb = _fig6_levels(bq, c)
-        ok = _fig6_within(case, "fem", c, lf, lb)
-        assert np.all(ok), (np.round(c, 2), np.round(lb - lf, 3))
+        # per band the finest FE level stored there (the finer level covers two bands)
+        _, lb, lf, used = _fig6_partner_levels(case, "fem", refdir, ("finer", "fine"), fine=bq)
+        c = _fig6_levels(bq)[0][~np.isnan(lf)]
+        lb, used, lf = lb[~np.isnan(lf)], used[~np.isnan(lf)], lf[~np.isnan(lf)]
+        ok = np.abs(lf - lb) <= np.where(lf < -15.0, 0.5, 0.3)
+        # a band where the FE fine level is declared unconverged is only excused there
+        ok |= compare.unconverged_fem_bands(case, c) & (used == "fine")
+        assert np.all(ok), (np.round(c, 2), np.round(lb - lf, 3), used)
     else:
         d = compare.dipped_point_comparison(
             int(case.split("_")[1][:-2]),
@@ -145,7 +183,10 @@ def _unconverged():
             band,
             marks=pytest.mark.xfail(
                 strict=True,
-                reason=f"FE resolution 6 vs 4 differ by {d} dB in the {band} band (measured)",
+                reason=(
+                    f"FE fine differs from its finest partner level by {d} dB in the "
+                    f"{band} band (measured)"
+                ),
             ),
         )
         for case, bad in cases.FEM_UNCONVERGED_BANDS.items()
@@ -155,13 +196,10 @@ def _unconverged():
 
 @pytest.mark.parametrize(("case", "band"), _unconverged())
 def test_fem_converged_in_its_hardest_bands(case, band, refdir):
-    """The FE reference shall also be converged (0.3 dB, 0.5 dB in dip bands) in the bands
-    declared unconverged; a strict expected failure carrying the measured figure until a
-    finer FE run is stored."""
-    fine, _ = cases.load(case, "fem", "fine", directory=refdir)
-    coarse, _ = cases.load(case, "fem", "coarse", directory=refdir)
-    c, lf = _fig6_levels(fine)
-    _, lc = _fig6_levels(coarse, c)
+    """The FE reference shall also be converged (0.3 dB, 0.5 dB in dip bands, against the
+    finest other level stored in the band) in the bands declared unconverged; a strict
+    expected failure carrying the measured figure until a converged FE run is stored."""
+    c, lf, lp, used = _fig6_partner_levels(case, "fem", refdir)
     i = int(np.argmin(np.abs(c - band)))
     tol = 0.5 if lf[i] < -15.0 else 0.3
-    assert abs(lf[i] - lc[i]) <= tol, (c[i], lf[i] - lc[i])
+    assert abs(lf[i] - lp[i]) <= tol, (c[i], used[i], lf[i] - lp[i])

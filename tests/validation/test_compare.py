@@ -57,7 +57,8 @@ def test_fig6_against_a_partial_reference_uses_its_bands(partial_ref):
     m = compare.fig6_comparison("10", "mattress", directory=partial_ref)
     allc = bands.band_centres(0.1, 1.25)
     expected = allc[~compare.unconverged_fem_bands("fig6_cr10", allc)]
-    assert m.reference == "fem/fine" and expected.size == 12 - 2
+    assert m.reference == "fem/fine"
+    assert expected.size == 12 - len(cases.FEM_UNCONVERGED_BANDS["fig6_cr10"])
     assert_allclose(m.centres, expected)
     assert_allclose(m.error_dB, 0.0, atol=1e-12)
     w = compare.fig6_comparison("10", "window", directory=partial_ref)
@@ -96,3 +97,15 @@ def test_dipped_points_and_whole_profile_references(partial_ref):
         if r["model"] == "window" and r["reference"] == "fem/fine" and r["case"] == "dipped_50kN"
     ]
     assert row["max_q_error_um"] == pytest.approx(1e6 * d["max_error_m"])
+
+
+def test_fem_finer_level_takes_the_f_nd_of_its_two_bands():
+    """The FE finer level at curvature ratio 10 shall compute exactly the f_ND samples on
+    or inside the edges of the 0.63 and 1.0 bands: 10^(-0.25) ... 10^(-0.15) and
+    10^(-0.05) ... 10^(0.05), with three log-equal steps per band (4 samples each)."""
+    c = cases.CASES["fig6_cr10"]
+    got = np.array([float(k) for k in c.keys_for("fem", "finer")])
+    want = 10.0 ** (np.r_[np.arange(-0.25, -0.149, 1 / 30), np.arange(-0.05, 0.051, 1 / 30)])
+    assert_allclose(got, want, rtol=1e-9)
+    assert c.partial_level("fem", "finer") and not c.partial_level("fem", "fine")
+    assert len(c.keys_for("fem", "fine")) == len(c.keys_for("fem")) == 37
