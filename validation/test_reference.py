@@ -160,6 +160,7 @@ def test_boussinesq_agrees_with_the_finite_elements(case, refdir):
     elif case.startswith("fig6"):
         # per band the finest FE level stored there (the finer level covers two bands)
         _, lb, lf, used = _fig6_partner_levels(case, "fem", refdir, ("finer", "fine"), fine=bq)
+        assert (~np.isnan(lf)).sum() == _fig6_levels(fe)[0].size  # every band the FE holds
         c = _fig6_levels(bq)[0][~np.isnan(lf)]
         lb, used, lf = lb[~np.isnan(lf)], used[~np.isnan(lf)], lf[~np.isnan(lf)]
         ok = np.abs(lf - lb) <= np.where(lf < -15.0, 0.5, 0.3)
