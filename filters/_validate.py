@@ -32,6 +32,15 @@ def positive(name: str, value, *, allow_zero: bool = False) -> float:
     return v
 
 
+def integer(name: str, value, minimum: int) -> int:
+    """Return ``value`` as int after checking it is an integer (not bool) >= ``minimum``."""
+    if isinstance(value, bool) or not isinstance(value, int | np.integer):
+        raise TypeError(f"{name} must be an integer, got {type(value).__name__}")
+    if value < minimum:
+        raise ValueError(f"{name} must be >= {minimum}, got {value}")
+    return int(value)
+
+
 def in_range(name: str, value, lo: float, hi: float, *, closed: bool = False) -> float:
     """Return ``value`` as float after checking lo < value < hi (or <= when closed)."""
     if isinstance(value, bool) or not isinstance(value, Real | np.floating | np.integer):

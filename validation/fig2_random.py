@@ -195,11 +195,11 @@ def compute(
     Fig2Result
     """
     _check_common(lines, 5, half_width, alpha, speed, boussinesq_resolution)
-    realisations = _count("realisations", realisations, 1)
+    realisations = _validate.integer("realisations", realisations, 1)
     _validate.positive("length", length)
     _validate.positive("dx", dx)
     _validate.in_range("f_lo", f_lo, 0.0, _validate.positive("f_hi", f_hi))
-    boussinesq_step = _count("boussinesq_step", boussinesq_step, 1)
+    boussinesq_step = _validate.integer("boussinesq_step", boussinesq_step, 1)
     scene = Scene(wheel_radius=WHEEL_RADIUS, rail_radius=WHEEL_RADIUS, load=LOAD)
     a = scene.semi_length
     n = int(round(length / dx))
@@ -277,18 +277,9 @@ def compute(
 FEM_BANDS_HZ = (2500.0, 3150.0, 4000.0)
 
 
-def _count(name: str, value, minimum: int) -> int:
-    """Return ``value`` after checking it is an integer >= ``minimum``."""
-    if isinstance(value, bool) or not isinstance(value, int | np.integer):
-        raise TypeError(f"{name} must be an integer, got {type(value).__name__}")
-    if value < minimum:
-        raise ValueError(f"{name} must be >= {minimum}, got {value}")
-    return int(value)
-
-
 def _check_common(lines, min_lines, half_width, alpha, speed, boussinesq_resolution) -> None:
     """Check the arguments :func:`compute` and :func:`compute_fem_bands` share."""
-    if _count("lines", lines, min_lines) % 2 == 0:
+    if _validate.integer("lines", lines, min_lines) % 2 == 0:
         raise ValueError(f"lines must be odd (a line on the centre y = 0), got {lines}")
     _validate.positive("half_width", half_width)
     _validate.positive("alpha", alpha)
@@ -331,9 +322,9 @@ def compute_fem_bands(
     bands_hz = _validate.finite_array("bands_hz", bands_hz)
     for f in bands_hz:
         _validate.positive("bands_hz", f)
-    wavelengths_per_period = _count("wavelengths_per_period", wavelengths_per_period, 1)
-    samples = _count("samples", samples, 16)
-    position_step = _count("position_step", position_step, 1)
+    wavelengths_per_period = _validate.integer("wavelengths_per_period", wavelengths_per_period, 1)
+    samples = _validate.integer("samples", samples, 16)
+    position_step = _validate.integer("position_step", position_step, 1)
     if samples % position_step:
         raise ValueError(
             f"position_step must divide samples ({samples}) so the positions cover one period "

@@ -15,8 +15,8 @@ position [s]. Settings:
 - FE: elements per contact semi-length (``resolution``), when requested live (slow);
   by default its rows come from the stored ``fig6_cr10`` finite-element levels (coarse,
   fine; not the finer level, run in two bands only), over the bands they cover (f_ND
-  0.1 ... 1.25), with the wall time per
-  position the generation recorded (two generations sharing the two cores).
+  0.1 ... 1.25), with the wall time per position the generation recorded (two
+  generations sharing the two cores).
 
 The reference is the first stored that covers every band (``complete=True``: the
 Boussinesq solver at its fine level, itself checked against the finite elements where they

@@ -48,7 +48,7 @@ def _fig6_partner_levels(case, model, refdir, others=("finer", "coarse"), fine=N
         has = np.array(
             [
                 np.isin(np.round(ff[(ff >= a * (1 - 1e-9)) & (ff <= b * (1 + 1e-9))], 9), fo).all()
-                for a, b in zip(lo, hi)
+                for a, b in zip(lo, hi, strict=True)
             ]
         )
         sel = has & np.isnan(lp)
@@ -58,10 +58,15 @@ def _fig6_partner_levels(case, model, refdir, others=("finer", "coarse"), fine=N
     return c, lf, lp, used
 
 
+def _fig6_tol(level):
+    """Band tolerance [dB]: 0.3 dB, 0.5 dB in dip bands (``level`` below -15 dB)."""
+    return np.where(np.asarray(level) < -15.0, 0.5, 0.3)
+
+
 def _fig6_within(case, model, c, level, other):
-    """Per band: |level - other| within 0.3 dB (0.5 dB where level < -15 dB), or a band
-    declared FE-unconverged (checked by its own expected failure) when FE is involved."""
-    ok = np.abs(level - other) <= np.where(level < -15.0, 0.5, 0.3)
+    """Per band: |level - other| within :func:`_fig6_tol`, or a band declared
+    FE-unconverged (checked by its own expected failure) when FE is involved."""
+    ok = np.abs(level - other) <= _fig6_tol(level)
     if model == "fem":
         ok |= compare.unconverged_fem_bands(case, c)
     return ok
@@ -159,11 +164,11 @@ def test_boussinesq_agrees_with_the_finite_elements(case, refdir):
             assert np.all(rel < 2e-3), (col, np.round(rel, 5))
     elif case.startswith("fig6"):
         # per band the finest FE level stored there (the finer level covers two bands)
-        _, lb, lf, used = _fig6_partner_levels(case, "fem", refdir, ("finer", "fine"), fine=bq)
-        assert (~np.isnan(lf)).sum() == _fig6_levels(fe)[0].size  # every band the FE holds
-        c = _fig6_levels(bq)[0][~np.isnan(lf)]
-        lb, used, lf = lb[~np.isnan(lf)], used[~np.isnan(lf)], lf[~np.isnan(lf)]
-        ok = np.abs(lf - lb) <= np.where(lf < -15.0, 0.5, 0.3)
+        c, lb, lf, used = _fig6_partner_levels(case, "fem", refdir, ("finer", "fine"), fine=bq)
+        held = ~np.isnan(lf)
+        assert held.sum() == _fig6_levels(fe)[0].size  # every band the FE holds
+        c, lb, lf, used = c[held], lb[held], lf[held], used[held]
+        ok = np.abs(lf - lb) <= _fig6_tol(lf)
         # a band where the FE fine level is declared unconverged is only excused there
         ok |= compare.unconverged_fem_bands(case, c) & (used == "fine")
         assert np.all(ok), (np.round(c, 2), np.round(lb - lf, 3), used)
@@ -202,5 +207,4 @@ def test_fem_converged_in_its_hardest_bands(case, band, refdir):
     expected failure carrying the measured figure until a converged FE run is stored."""
     c, lf, lp, used = _fig6_partner_levels(case, "fem", refdir)
     i = int(np.argmin(np.abs(c - band)))
-    tol = 0.5 if lf[i] < -15.0 else 0.3
-    assert abs(lf[i] - lp[i]) <= tol, (c[i], used[i], lf[i] - lp[i])
+    assert abs(lf[i] - lp[i]) <= _fig6_tol(lf[i]), (c[i], used[i], lf[i] - lp[i])
