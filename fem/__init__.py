@@ -62,6 +62,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from filters import _validate as v
+from filters.models import ModelInfo, register
 from filters.scene import Scene
 
 from ._profile import (
@@ -84,6 +85,11 @@ __all__ = [
     "SweepResult",
     "write_fields",
 ]
+
+#: The finite-element model's registry entry (importing ``fem`` registers it).
+MODEL_INFO = register(
+    ModelInfo("fem", "fem", "finite elements", False, "several", True, False, 30.0)
+)
 
 #: Profile half-window needed around each wheel position, in semi-lengths a.
 HALF_WINDOW = 3.0
@@ -543,7 +549,7 @@ def equivalent_roughness(
 ) -> np.ndarray:
     """Equivalent roughness at constant load, q(x_c) = delta0 - delta(x_c) [m].
 
-    Sign (DESIGN.md): q follows r at long wavelengths (the seed stores delta - delta0).
+    Sign (README, Definitions): q follows r at long wavelengths (the seed stores delta - delta0).
     delta0 is the scene's Hertz approach; delta is from the mean plane r = 0.
 
     Parameters

@@ -2,7 +2,7 @@
 
 Nothing in this package imports dolfinx, gmsh or pyvista.
 
-Every contact model is a module offering the same calls (DESIGN.md):
+Every contact model is a module offering the same calls (README, Definitions):
 
 - ``equivalent_roughness(scene, x, r, *, positions, ...)`` -> q [m] at constant load
   (q = delta0 - delta, positive where the wheel rides on an asperity);

@@ -6,7 +6,7 @@ Every function here takes model *names* (keys of :data:`filters.models.MODELS`) 
 References
 ----------
 Seed paper, section 5.1 (Figs 5 and 6: cosine roughness; filter effect
-H = (q_peak - q_trough) / (2A)) and section 5.2 (Fig. 8: profiles); DESIGN.md.
+H = (q_peak - q_trough) / (2A)) and section 5.2 (Fig. 8: profiles); the README's Definitions.
 """
 
 from __future__ import annotations
@@ -145,7 +145,9 @@ def cosine_filter_effect(
     options: dict | None = None,
     progress: Callable[[int], None] | None = None,
 ) -> np.ndarray:
-    """Filter effect H = (q_crest - q_trough) / (2A) of a cosine at constant load (DESIGN.md).
+    """Filter effect H = (q_crest - q_trough) / (2A) of a cosine at constant load.
+
+    README, Definitions: "Filter effect".
 
     Parameters
     ----------
@@ -206,7 +208,8 @@ def banded_cosine_filter_effect(
     """One-third-octave smoothed cosine filter effect against f_ND (seed Fig. 6).
 
     In each base-10 band the filter effect is evaluated at ``points_per_band``
-    log-spaced f_ND and |H|^2 averaged (DESIGN.md), by :func:`filters.bands.smooth_filter`.
+    log-spaced f_ND and |H|^2 averaged (README, Definitions), by
+    :func:`filters.bands.smooth_filter`.
 
     Returns
     -------
@@ -324,7 +327,7 @@ def run_profile(
 
     Wheel positions are every sample at least ``margin`` (default 3a) from the ends;
     the filter effect in each band is the band level of q minus that of r over the same
-    positions (DESIGN.md, "Profiles").
+    positions (README, Definitions: "Filter effect").
 
     Parameters
     ----------

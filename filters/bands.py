@@ -3,7 +3,7 @@
 Bands are base-10 (IEC 61260-1:2014, section 5.2): the exact centre of band
 ``n`` is ``10^(n/10)`` in the variable being banded and its edges are
 ``centre x 10^(-1/20)`` and ``centre x 10^(+1/20)``, so adjacent bands share an
-edge and together tile the axis. The variable is one of (DESIGN.md):
+edge and together tile the axis. The variable is one of (README, Definitions):
 
 ``"wavelength"``
     lambda [m];
@@ -440,7 +440,7 @@ def filter_effect(
     """Filter effect L_q - L_r [dB] of a model output q against its input r, in bands.
 
     Both band spectra are computed over the same span and the same Fourier bins
-    (DESIGN.md, "Filter effect": the band level of q minus the band level of r,
+    (README, Definitions: "Filter effect": the band level of q minus the band level of r,
     from their Fourier transforms over the whole profile).
 
     Parameters
@@ -472,7 +472,7 @@ def filter_effect(
 
     References
     ----------
-    Seed paper, section 5.2 and Fig. 8; DESIGN.md "Filter effect".
+    Seed paper, section 5.2 and Fig. 8; README, Definitions: "Filter effect".
 
     Examples
     --------
@@ -525,7 +525,7 @@ def smooth_filter(
 
     In each band the mean of |H|^2 over the band, ``(1 / (f_hi - f_lo))
     int_{f_lo}^{f_hi} |H|^2 df`` (trapezoidal rule on the samples, |H|^2 linearly
-    interpolated at the band edges), is converted to ``10 log10`` (DESIGN.md). The
+    interpolated at the band edges), is converted to ``10 log10`` (README, Definitions). The
     average is uniform in ``f``, i.e. it is the band level change that a
     roughness with constant spectral density within the band would see.
 
@@ -551,7 +551,7 @@ def smooth_filter(
 
     References
     ----------
-    DESIGN.md, "Filter effect"; seed paper, Fig. 6 (curves smoothed into bands).
+    README, Definitions: "Filter effect"; seed paper, Fig. 6 (curves smoothed into bands).
 
     Examples
     --------
@@ -620,7 +620,7 @@ def cosine_filter_effect(
 ) -> tuple[np.ndarray, np.ndarray]:
     """Filter effect of a cosine roughness from q on a peak and on a trough.
 
-    ``H = (q_peak - q_trough) / (2 A)`` and ``20 log10 |H|`` (DESIGN.md, seed Fig. 5).
+    ``H = (q_peak - q_trough) / (2 A)`` and ``20 log10 |H|`` (README, Definitions; seed Fig. 5).
 
     Parameters
     ----------
@@ -639,7 +639,7 @@ def cosine_filter_effect(
 
     References
     ----------
-    DESIGN.md, "Filter effect"; seed paper, section 5.1 and Fig. 5.
+    README, Definitions: "Filter effect"; seed paper, section 5.1 and Fig. 5.
 
     Examples
     --------

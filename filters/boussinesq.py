@@ -869,7 +869,7 @@ def equivalent_roughness(
     """Equivalent roughness at constant load, q(x_c) = delta0 - delta(x_c) [m].
 
     The wheel carries the nominal load P0 at every position; q follows r at long
-    wavelengths (the seed stores delta - delta0; the sign is flipped, DESIGN.md).
+    wavelengths (the seed stores delta - delta0; the sign is flipped, README, Definitions).
     Parameters as :func:`sweep`.
 
     Returns

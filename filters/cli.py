@@ -160,7 +160,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--curvature-ratio",
         type=float,
         default=None,
-        help="cosine amplitude from a curvature ratio instead (DESIGN.md)",
+        help="cosine amplitude from a curvature ratio instead (README, Definitions)",
     )
     f.add_argument("--depth", type=float, default=3e-3, help="dipped joint depth h [m]")
     f.add_argument("--half-length", type=float, default=0.5, help="dipped joint half length l [m]")

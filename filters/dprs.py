@@ -49,7 +49,7 @@ Consequences for the two questions. At constant load a small roughness moves the
 approach by minus its **uniform mean over the contact ellipse** (the bed's stiffness
 drops out), so q has unit gain at long wavelengths. At imposed approach the force
 change is k times the integral of r over the ellipse, i.e. (4/3) K times that mean:
-the blocked force of this bed, converted with the Hertz K as DESIGN.md does,
+the blocked force of this bed, converted with the Hertz K as the README (Definitions) does,
 (F - P0)/K, has a long-wavelength gain of 4/3 (+2.5 dB); divide by
 ``bed(scene).linearised_stiffness`` instead for unit gain.
 

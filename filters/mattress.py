@@ -26,12 +26,12 @@ exactly (to rounding) by a finite Newton iteration on the active set
 (:mod:`filters._mattress_kernels`), compiled with numba and warm-started along the
 profile. On a smooth rail the sampled model's approach differs from delta0 by a
 relative amount of order (dx/a)^2 / 10; the equivalent roughness is nevertheless
-defined against delta0 as DESIGN.md fixes it. The offset is the same at every
+defined against delta0 as the README (Definitions) fixes it. The offset is the same at every
 position that sits at the same place relative to the samples (e.g. every sample, the
 default positions), so it does not affect the filter effect there; between on- and
 off-grid positions it differs by up to about 1e-5 delta0 at 0.05 mm sampling.
 
-Sign (DESIGN.md): q = delta0 - delta follows r at long wavelengths.
+Sign (README, Definitions): q = delta0 - delta follows r at long wavelengths.
 
 References
 ----------
@@ -372,7 +372,7 @@ def equivalent_roughness(
     Returns
     -------
     ndarray
-        q(x_c) [m]; follows r at long wavelengths (DESIGN.md sign).
+        q(x_c) [m]; follows r at long wavelengths (README, Definitions).
 
     References
     ----------

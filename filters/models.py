@@ -1,53 +1,230 @@
 """The one interface every contact model offers, and the registry of models.
 
-A *contact model* is a module with (DESIGN.md, "the two questions"):
+A *contact model* is a module that satisfies :class:`ContactModel` (README, "Definitions"):
 
-``equivalent_roughness(scene, x, r, *, positions=None, lateral=None, ...) -> ndarray``
+``equivalent_roughness(scene, x, r, *, positions=None, lateral=None, **options) -> ndarray``
     Equivalent roughness at constant load, q(x_c) = delta0 - delta(x_c) [m], one value
     per wheel-centre position x_c [m]. Sign: q follows r at long wavelengths
     (the seed stores delta - delta0; we flip it).
-``blocked_force(scene, x, r, *, positions=None, lateral=None, ...) -> ndarray``
+``blocked_force(scene, x, r, *, positions=None, lateral=None, **options) -> ndarray``
     Total contact force F(x_c) [N] with the wheel held at the nominal approach delta0.
     Its equivalent roughness is (F - P0) / K.
+``Options``
+    A frozen dataclass of the model's own keyword options (its typed record), whose
+    fields are exactly the keyword options the two calls accept; ``Options()`` holds the
+    defaults. :func:`options` builds one from a mapping and refuses unknown names.
 
 ``x`` is a uniform ascending grid [m]; ``r`` is the roughness [m] (positive for an
 asperity), 1-D for line roughness or 2-D ``(len(x), len(lateral))`` for several lateral
-lines at ``lateral`` [m]. Line (2-D) models given several lines use the line nearest
+lines at ``lateral`` [m]. Line models given several lines use the line nearest
 y = 0. ``positions=None`` means every sample of ``x`` far enough from the ends.
 
 Linear models also offer ``transfer(scene, wavelength, ...) -> |H|``.
 
-The registry maps a model name to its module path; modules are imported on
-demand so that, e.g., the FE model's dolfinx import happens only when asked for.
+The registry maps a model name to a :class:`ModelInfo`: the module path and the tags
+(fast, lines, reference, linear, cost) that validation, the report and the command line
+select models by. It is the only list of models in the project. Modules are imported on
+demand, so a model's heavy imports (dolfinx for the finite elements) happen only when it
+is asked for. Models outside this package register themselves with :func:`register` when
+their package is imported (the finite-element model does so in ``fem``).
 """
 
 from __future__ import annotations
 
+import dataclasses
 import importlib
+from collections.abc import Mapping
+from dataclasses import dataclass
 from types import ModuleType
+from typing import TYPE_CHECKING, Any, Literal, Protocol, runtime_checkable
 
-__all__ = ["MODELS", "FAST_MODELS", "get_model"]
+if TYPE_CHECKING:  # pragma: no cover - typing only
+    import numpy as np
+    from numpy.typing import ArrayLike
 
-#: name -> importable module implementing the interface above.
-MODELS: dict[str, str] = {
-    "window": "filters.window",
-    "mattress": "filters.mattress",
-    "remington": "filters.remington",
-    "boussinesq": "filters.boussinesq",
-    "dprs": "filters.dprs",
-    "fem": "fem",
-}
+    from .scene import Scene
 
-#: Models cheap enough to run on any profile by default.
-FAST_MODELS: tuple[str, ...] = ("window", "mattress", "remington")
+__all__ = [
+    "ContactModel",
+    "ModelInfo",
+    "MODELS",
+    "FAST_MODELS",
+    "register",
+    "get_model",
+    "info",
+    "names",
+    "cheapest_first",
+    "options",
+]
+
+
+@runtime_checkable
+class ContactModel(Protocol):
+    """What every contact model module provides (module docstring)."""
+
+    Options: type
+
+    def equivalent_roughness(
+        self,
+        scene: Scene,
+        x: ArrayLike,
+        r: ArrayLike,
+        *,
+        positions: ArrayLike | None = None,
+        lateral: ArrayLike | None = None,
+        **options: Any,
+    ) -> np.ndarray:
+        """q(x_c) = delta0 - delta(x_c) [m] at constant load P0."""
+        ...
+
+    def blocked_force(
+        self,
+        scene: Scene,
+        x: ArrayLike,
+        r: ArrayLike,
+        *,
+        positions: ArrayLike | None = None,
+        lateral: ArrayLike | None = None,
+        **options: Any,
+    ) -> np.ndarray:
+        """F(x_c) [N] with the wheel held at the nominal approach delta0."""
+        ...
+
+
+@dataclass(frozen=True)
+class ModelInfo:
+    """A registry entry: where a contact model lives and what it is.
+
+    Attributes
+    ----------
+    name : str
+        Registry key (``"mattress"``).
+    module : str
+        Importable module implementing :class:`ContactModel`.
+    title : str
+        Human-readable name for tables and plots.
+    fast : bool
+        Cheap enough to run on any profile by default (milliseconds per profile).
+    lines : {"one", "several"}
+        ``"one"``: a line model (uses the line nearest y = 0 when given several);
+        ``"several"``: takes several lateral lines (3-D).
+    reference : bool
+        An accuracy reference that validation checks the fast models against.
+    linear : bool
+        Linear in the roughness; offers ``transfer(scene, wavelength, ...)``.
+    cost : float
+        Typical wall time per wheel position [s] on a 2-core machine at the default
+        options; orders the models for "the cheapest adequate model" and sizes the time
+        estimates of long runs.
+    """
+
+    name: str
+    module: str
+    title: str
+    fast: bool
+    lines: Literal["one", "several"]
+    reference: bool
+    linear: bool
+    cost: float
+
+    def __post_init__(self) -> None:
+        if self.lines not in ("one", "several"):
+            raise ValueError(f"lines must be 'one' or 'several', got {self.lines!r}")
+        if not self.cost > 0:
+            raise ValueError(f"cost must be > 0 s per position, got {self.cost!r}")
+
+
+#: name -> registry entry (the only list of models; see :func:`register`).
+MODELS: dict[str, ModelInfo] = {}
+
+
+def register(entry: ModelInfo) -> ModelInfo:
+    """Add a model to :data:`MODELS` (idempotent for an identical entry).
+
+    Raises
+    ------
+    ValueError
+        When another entry already holds ``entry.name``.
+    """
+    if not isinstance(entry, ModelInfo):
+        raise TypeError(f"entry must be a ModelInfo, got {type(entry).__name__}")
+    old = MODELS.get(entry.name)
+    if old is not None and old != entry:
+        raise ValueError(f"model {entry.name!r} is already registered as {old}")
+    MODELS[entry.name] = entry
+    return entry
+
+
+for _entry in (
+    ModelInfo("window", "filters.window", "rectangular window", True, "one", False, True, 1e-6),
+    ModelInfo("mattress", "filters.mattress", "2-D mattress", True, "one", False, False, 1e-5),
+    ModelInfo("remington", "filters.remington", "Remington", True, "one", False, True, 2e-6),
+    ModelInfo("dprs", "filters.dprs", "3-D DPRS", False, "several", False, False, 1e-3),
+    ModelInfo(
+        "boussinesq", "filters.boussinesq", "Boussinesq", False, "several", True, False, 0.02
+    ),
+):
+    register(_entry)
+del _entry
+
+
+def info(name: str) -> ModelInfo:
+    """The registry entry of ``name``; ValueError naming the registered models otherwise."""
+    if not isinstance(name, str):
+        raise TypeError(f"model name must be a str, got {type(name).__name__}")
+    try:
+        return MODELS[name]
+    except KeyError:
+        raise ValueError(f"unknown model {name!r}; choose from {sorted(MODELS)}") from None
 
 
 def get_model(name: str) -> ModuleType:
     """Import and return the module of contact model ``name`` (a key of :data:`MODELS`)."""
-    if not isinstance(name, str):
-        raise TypeError(f"model name must be a str, got {type(name).__name__}")
-    try:
-        path = MODELS[name]
-    except KeyError:
-        raise ValueError(f"unknown model {name!r}; choose from {sorted(MODELS)}") from None
-    return importlib.import_module(path)
+    return importlib.import_module(info(name).module)
+
+
+def names(
+    *,
+    fast: bool | None = None,
+    lines: str | None = None,
+    reference: bool | None = None,
+    linear: bool | None = None,
+) -> tuple[str, ...]:
+    """Registered model names with the given tags (None: any), in registration order."""
+    sel = [
+        m
+        for m in MODELS.values()
+        if (fast is None or m.fast == fast)
+        and (lines is None or m.lines == lines)
+        and (reference is None or m.reference == reference)
+        and (linear is None or m.linear == linear)
+    ]
+    return tuple(m.name for m in sel)
+
+
+def cheapest_first(models) -> tuple[str, ...]:
+    """``models`` (registered names) ordered by their typical cost per position."""
+    return tuple(sorted(models, key=lambda n: info(n).cost))
+
+
+def options(name: str, values: Mapping[str, Any] | None = None) -> Any:
+    """The typed options record of model ``name`` built from ``values``.
+
+    Raises
+    ------
+    ValueError
+        On an option the model does not take (the message lists the ones it does).
+    """
+    cls = get_model(name).Options
+    values = dict(values or {})
+    allowed = {f.name for f in dataclasses.fields(cls)}
+    unknown = sorted(set(values) - allowed)
+    if unknown:
+        raise ValueError(
+            f"model {name!r} takes no option(s) {unknown}; its options are {sorted(allowed)}"
+        )
+    return cls(**values)
+
+
+#: Models cheap enough to run on any profile by default.
+FAST_MODELS: tuple[str, ...] = names(fast=True)

@@ -25,7 +25,7 @@ roughness is perfectly correlated across the width (line roughness) and
 |H| -> 1 for every alpha.
 
 Default alpha = 0.1. The project's line roughness is uniform across the width
-(DESIGN.md), i.e. highly correlated, which calls for a small alpha; the seed
+(README, Definitions), i.e. highly correlated, which calls for a small alpha; the seed
 uses 0.1 for its Fig. 3 ("corresponding to high correlation across the contact
 width"), and its comparisons (Fig. 6) are with that curve, so the default keeps
 those results reproducible. Remington's paper gives no value (seed section 3.2).
@@ -56,7 +56,7 @@ of the output are exact, but beyond the first zero of J1 (ka > 3.83) the sign of
 the response differs from a true disc average.
 
 The model is linear, so both questions reduce to the transfer function:
-q = the filtered roughness (q follows r at long wavelength, DESIGN.md), and the
+q = the filtered roughness (q follows r at long wavelength, the README's Definitions), and the
 blocked force is F = P0 + K q.
 
 References
@@ -388,7 +388,7 @@ def equivalent_roughness(
     """Equivalent roughness q(x_c) [m] at constant load from Remington's filter.
 
     q = delta0 - delta(x_c): the model is linear, so q is the roughness filtered by
-    |H| (:func:`apply`), and q follows r at long wavelength (DESIGN.md sign).
+    |H| (:func:`apply`), and q follows r at long wavelength (README, Definitions).
 
     Parameters
     ----------
@@ -421,7 +421,7 @@ def equivalent_roughness(
 
     References
     ----------
-    Seed paper, section 3.2, Eq. (14); DESIGN.md, "the two questions".
+    Seed paper, section 3.2, Eq. (14); README, Definitions: "Roughness and the two questions".
 
     Examples
     --------
@@ -484,7 +484,7 @@ def blocked_force(
 
     References
     ----------
-    Seed paper, section 3.2; DESIGN.md, "the two questions".
+    Seed paper, section 3.2; README, Definitions: "Roughness and the two questions".
 
     Examples
     --------

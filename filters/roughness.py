@@ -1,4 +1,4 @@
-"""Roughness profiles r(x) [m], positive for an asperity (DESIGN.md, "Named shapes").
+"""Roughness profiles r(x) [m], positive for an asperity (README, Definitions: "Named shapes").
 
 - :func:`cosine` by amplitude or by curvature ratio (seed section 5.1);
 - :func:`dipped_joint`, the idealised dipped rail joint of seed Eq. (16);
@@ -98,7 +98,7 @@ def amplitude_for_curvature_ratio(
 
     References
     ----------
-    Seed paper, section 5.1; DESIGN.md, "Filter effect".
+    Seed paper, section 5.1; README, Definitions: "Filter effect".
 
     Examples
     --------
@@ -131,7 +131,7 @@ def curvature_ratio(*, amplitude: float, wavelength: float, wheel_radius: float)
 
     References
     ----------
-    Seed paper, section 5.1; DESIGN.md, "Filter effect".
+    Seed paper, section 5.1; README, Definitions: "Filter effect".
 
     Examples
     --------
@@ -180,7 +180,7 @@ def cosine(
 
     References
     ----------
-    Seed paper, section 5.1 (cosine roughness, curvature ratio); DESIGN.md.
+    Seed paper, section 5.1 (cosine roughness, curvature ratio); the README's Definitions.
 
     Examples
     --------
@@ -370,7 +370,7 @@ def random_from_spectrum(
     References
     ----------
     EN ISO 3095:2013 (one-third-octave roughness levels, dB re 1 um); IEC 61260-1:2014
-    (bands); DESIGN.md, "Named shapes".
+    (bands); README, Definitions: "Named shapes".
 
     Examples
     --------

@@ -1,4 +1,4 @@
-"""The wheel/rail scene every contact model takes (DESIGN.md, "Scene")."""
+"""The wheel/rail scene every contact model takes (README, Definitions: "Scene")."""
 
 from __future__ import annotations
 
@@ -10,9 +10,9 @@ from .hertz import HertzSolution, hertz_elliptical
 
 __all__ = ["Scene", "STEEL_E", "STEEL_NU"]
 
-#: Young's modulus of rail/wheel steel [Pa] (DESIGN.md).
+#: Young's modulus of rail/wheel steel [Pa] (README, Definitions).
 STEEL_E = 210e9
-#: Poisson's ratio of steel (DESIGN.md).
+#: Poisson's ratio of steel (README, Definitions).
 STEEL_NU = 0.3
 
 

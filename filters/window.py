@@ -9,7 +9,7 @@ a convolution with a rectangular window of length 2a, whose transfer function is
 seed Eq. 13, G = sin(pi f_ND) / (pi f_ND) with f_ND = 2a / lambda. The blocked force
 is the mean deflection times the linearised contact stiffness, F = P0 + K q.
 
-Sign (DESIGN.md): q follows r at long wavelengths (the seed stores delta - delta0;
+Sign (README, Definitions): q follows r at long wavelengths (the seed stores delta - delta0;
 we store q = delta0 - delta). For an elliptical contact (rail radius differing from
 the wheel radius) the window keeps the Hertz semi-length a in the rolling direction
 (and K, P0 of the general Hertz solution); it ignores the contact width.

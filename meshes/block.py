@@ -8,7 +8,7 @@ Coordinates: x along the rolling direction (the profile's own x), y across the r
 z upwards; the block occupies ``z <= 0`` (its top face is the mean plane of the
 roughness, ``r = 0``), ``x`` in ``[x_min, x_max]``, ``y`` in ``[y_min, y_max]``.
 
-Symmetry (DESIGN.md, "model no more than a scene needs"):
+Symmetry (README, Definitions: "Model no more than a scene needs"):
 
 ``"quarter"``
     ``x >= x_c`` and ``y >= 0``: one wheel position whose roughness is even about
@@ -27,7 +27,7 @@ refined zone the size grows linearly with the distance ``d`` from it,
 
 References
 ----------
-Seed paper, Eq. (16) (dipped joint); DESIGN.md (scene, symmetry, truncation).
+Seed paper, Eq. (16) (dipped joint); the README's Definitions (scene, symmetry, truncation).
 """
 
 from __future__ import annotations

@@ -175,7 +175,7 @@ def fig6_comparison(
 ) -> BandComparison:
     """Seed Fig. 6 analogue: one-third-octave cosine filter effect of ``model`` against the
     reference at a curvature ratio (tag "10", "1" or "0p3"). Both curves are smoothed the
-    same way from the same f_ND samples (|H|^2 averaged over each band, DESIGN.md), over
+    same way from the same f_ND samples (|H|^2 averaged over each band, README, Definitions), over
     the bands both cover (with the finite elements on either side, not the bands of
     :data:`validation.cases.FEM_UNCONVERGED_BANDS`)."""
     case = f"fig6_cr{curvature_ratio_tag}"

@@ -1,5 +1,5 @@
 """Model selection: the cheapest model whose measured error meets a tolerance
-("model no more than a scene needs", DESIGN.md; issue 5, item 6).
+("model no more than a scene needs", the README's Definitions; issue 5, item 6).
 
 The roughness is described by its one-third-octave content against f_ND = 2a/lambda:
 in each band with significant energy (within ``dynamic_range_dB`` of the strongest

@@ -1,6 +1,6 @@
 """Stability map: where each model fails over curvature ratio and f_ND (issue 5, item 5).
 
-Over a grid of curvature ratio CR (amplitude A = lambda^2 / (4 pi^2 R CR), DESIGN.md) and
+Over a grid of curvature ratio CR (A = lambda^2 / (4 pi^2 R CR), README, Definitions) and
 one-third-octave bands of f_ND = 2a/lambda (0.1 ... 5), at the seed's Fig. 6 conditions
 (delta0 = 40 um, constant load), each model's banded cosine filter effect is compared with
 the Boussinesq reference (the finite-element model is too expensive for a map of ~600

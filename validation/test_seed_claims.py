@@ -1,4 +1,4 @@
-"""The seed's claims, tested as claims against the reference (DESIGN.md definitions).
+"""The seed's claims, tested as claims against the reference (README, Definitions).
 
 Each test states the claim and the tolerance. Where our converged numbers contradict the
 seed the test is an explicit strict expected failure carrying the measured figure.

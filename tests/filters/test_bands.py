@@ -294,7 +294,7 @@ def test_smooth_bad_input():
 
 
 def test_cosine_filter_effect():
-    """H = (q_peak - q_trough) / (2 A) and 20 log10 |H| (DESIGN.md)."""
+    """H = (q_peak - q_trough) / (2 A) and 20 log10 |H| (README, Definitions)."""
     h, level = bands.cosine_filter_effect(np.array([2e-6, 1e-5]), -2e-6, 1e-5)
     assert_allclose(h, [0.2, 0.6], rtol=1e-14, atol=0)
     assert_allclose(level, 20 * np.log10([0.2, 0.6]), rtol=1e-14, atol=0)

@@ -14,7 +14,7 @@ ES = 210e9 / (1 - 0.3**2)
 
 
 def test_design_check_values():
-    """The scene shall reproduce DESIGN.md's Hertz check values to the digits quoted."""
+    """The scene shall reproduce the README's Hertz check values (Definitions) to the digits."""
     s = Scene(wheel_radius=0.46, load=50e3)
     assert_allclose(s.semi_length, 5.307e-3, atol=0.5e-6, err_msg="a at 50 kN")
     assert_allclose(s.approach, 61.2e-6, atol=0.05e-6, err_msg="delta0 at 50 kN")

@@ -51,7 +51,7 @@ def test_stored_fields_are_complete_and_unaltered():
 
 def test_boussinesq_smooth_field_carries_the_hertz_load():
     """The stored Boussinesq pressure map of the smooth rail shall integrate to the Hertz
-    load at delta0 = 40 um (26.40 kN, DESIGN.md) within 0.2 % and peak at the Hertz
+    load at delta0 = 40 um (26.40 kN, the README's Definitions) within 0.2 % and peak at the Hertz
     pressure within 3 % (cell-centre sampling of the peak at 16 cells per semi-axis)."""
     import pyvista
 
