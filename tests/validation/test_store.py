@@ -81,3 +81,62 @@ def test_no_temporary_files_left(tmp_path):
     _write(tmp_path)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["demo_case.csv", "demo_case.json"]
     json.loads((tmp_path / "demo_case.json").read_text())
+
+
+def test_file_round_trip_checksum_and_status(tmp_path):
+    """A data file of any format shall be stored with a sidecar naming it; it shall read
+    back unchanged, a tampered file shall fail the check, changed parameters shall make it
+    "stale" and a changed source hash "outdated"."""
+    data = b"<VTKFile>not really</VTKFile>\n"
+    path = store.write_file(
+        "scene__kind.vtu",
+        data,
+        description="test",
+        parameters={"a": 1.5},
+        statistics={"n": 3},
+        wall_time_s=0.1,
+        directory=tmp_path,
+        sources=["validation/store.py"],
+        packages=["numpy"],
+    )
+    assert path == tmp_path / "scene__kind.vtu"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["scene__kind.json", "scene__kind.vtu"]
+    got, meta = store.read_file("scene__kind", directory=tmp_path)
+    assert got.read_bytes() == data and meta["file"] == "scene__kind.vtu"
+    assert meta["statistics"] == {"n": 3} and "numpy" in meta["provenance"]["packages"]
+    assert store.check(directory=tmp_path) == []
+    assert store.status("scene__kind", directory=tmp_path, parameters={"a": 1.5}) == "ok"
+    assert store.status("scene__kind", directory=tmp_path, parameters={"a": 2.0}) == "stale"
+    js = tmp_path / "scene__kind.json"
+    side = json.loads(js.read_text())
+    side["sources"]["sha256"] = "0" * 64  # as if validation/store.py had changed since
+    js.write_text(json.dumps(side))
+    assert store.status("scene__kind", directory=tmp_path) == "outdated"
+    path.write_bytes(data + b" ")
+    assert store.status("scene__kind", directory=tmp_path) == "stale"
+    assert "checksum" in store.check(directory=tmp_path)[0]
+    with pytest.raises(store.ReferenceDataError, match="checksum"):
+        store.read_file("scene__kind", directory=tmp_path)
+    assert store.status("nothing", directory=tmp_path) == "missing"
+    with pytest.raises(store.ReferenceDataError, match="python -m make.it"):
+        store.read_file("nothing", directory=tmp_path, hint="python -m make.it")
+
+
+def test_bad_names_are_refused(tmp_path):
+    """A stem with a folder or a data file named like a sidecar shall be refused."""
+    with pytest.raises(ValueError, match="plain file stem"):
+        _write(tmp_path, case="sub/case")
+    with pytest.raises(ValueError, match="suffix"):
+        store.write_file(
+            "x.json", b"{}", description="", parameters={}, wall_time_s=0, directory=tmp_path
+        )
+
+
+def test_read_table_reads_user_csv(tmp_path):
+    """read_table shall read the user-facing CSV of filters._io.write_csv (10 digits)."""
+    from filters._io import write_csv
+
+    p = write_csv(tmp_path / "u.csv", ["x_m", "q_m"], [np.arange(3.0), [1e-6, 2e-6, 3e-6]], ["c"])
+    cols = store.read_table(p)
+    assert list(cols) == ["x_m", "q_m"]
+    assert_array_equal(cols["q_m"], [1e-6, 2e-6, 3e-6])
