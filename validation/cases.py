@@ -23,32 +23,50 @@ Cases (issue 5; seed Figs 5, 6, 8):
     profile, |x_c| <= 0.55 m, spacing a/8. The finite-element reference takes the 25
     positions across the cusp, every a/4 with |x_c| <= 3a.
 
-Model options per accuracy level are in :data:`LEVELS`; the reference files are
-``validation/reference/<case>__<model>__<level>.{csv,json}`` (:mod:`validation.store`).
+Model options per accuracy level are in :data:`LEVELS` (every registered model of
+:mod:`filters.models`; the ones without a resolution knob have the single level
+"default"), and :func:`stored_level` names the level a model's stored output is compared
+at; the reference files are ``validation/reference/<case>__<model>__<level>.{csv,json}``
+(:mod:`validation.store`).
 """
 
 from __future__ import annotations
 
+import inspect
 import math
 import sys
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from filters import analysis, bands, roughness
-from filters.models import get_model
+from filters.models import get_model, info, names
 from filters.scene import Scene
 
 from . import store
 
-__all__ = ["Case", "CASES", "LEVELS", "generate", "file_stem", "load", "schema"]
+__all__ = [
+    "Case",
+    "CASES",
+    "LEVELS",
+    "RUN_OPTIONS",
+    "UNCONVERGED_BANDS",
+    "generate",
+    "file_stem",
+    "load",
+    "schema",
+    "stored_level",
+    "accepts",
+    "run_options",
+    "scene_record",
+]
 
-#: Model options per accuracy level. "fine" is the reference; "finer" (where affordable)
-#: and "coarse" show its convergence.
-LEVELS: dict[str, dict[str, dict]] = {
+#: Accuracy levels of the models with a resolution knob. "fine" is the reference;
+#: "finer" (where affordable) and "coarse" show its convergence.
+_RESOLUTION_LEVELS: dict[str, dict[str, dict]] = {
     "boussinesq": {
         "fine": {"resolution": 32.0},
         "coarse": {"resolution": 16.0},
@@ -59,10 +77,39 @@ LEVELS: dict[str, dict[str, dict]] = {
         "coarse": {"resolution": 4.0},
         "finer": {"resolution": 8.0},
     },
-    "mattress": {"default": {}},
-    "window": {"default": {}},
-    "remington": {"default": {}},
 }
+
+#: Model options per accuracy level, for every registered model (``validation`` imports
+#: ``fem`` first, so the finite elements are registered): the resolution levels above,
+#: else the single level "default" (the model's own defaults).
+LEVELS: dict[str, dict[str, dict]] = {
+    m: _RESOLUTION_LEVELS.get(m, {"default": {}}) for m in names()
+}
+
+#: Options that steer how a model runs, not what it computes, set for every model whose
+#: calls take them (:func:`run_options`) and kept out of the stored parameters.
+RUN_OPTIONS: dict[str, object] = {"progress": False}
+
+
+def stored_level(model: str) -> str:
+    """The level a model's stored output is compared at: "fine" for a reference model
+    (registry tag), else "default"."""
+    return "fine" if info(model).reference else "default"
+
+
+def accepts(model: str, option: str) -> bool:
+    """True when the calls of ``model`` take the keyword ``option``."""
+    return option in inspect.signature(get_model(model).equivalent_roughness).parameters
+
+
+def run_options(model: str, options: Mapping | None = None, **run) -> dict:
+    """``options`` plus the :data:`RUN_OPTIONS` (updated by ``run``) that ``model`` takes.
+
+    >>> run_options("window", {})
+    {}
+    """
+    values = {**RUN_OPTIONS, **run}
+    return {**(options or {}), **{k: v for k, v in values.items() if accepts(model, k)}}
 
 
 def file_stem(case: str, model: str, level: str) -> str:
@@ -94,6 +141,8 @@ class Case:
         (model, level) -> the keys that level computes, where a level is only run where
         it is needed (the finite elements at "finer": the bands the fine level
         converges slowest in, :data:`FIG6_FEM_FINER_BANDS`).
+    scene : Scene or None
+        The scene of every point, for a case with one scene (None: several).
     """
 
     name: str
@@ -105,6 +154,7 @@ class Case:
     subsets: dict = field(default_factory=dict)
     model_options: dict = field(default_factory=dict)
     level_subsets: dict = field(default_factory=dict)
+    scene: Scene | None = None
 
     def keys_for(self, model: str, level: str | None = None) -> tuple[str, ...]:
         """The keys ``model`` computes at ``level`` (all of them unless a subset is
@@ -118,7 +168,8 @@ class Case:
         return (model, level) in self.level_subsets
 
 
-def _scene_dict(s: Scene) -> dict:
+def scene_record(s: Scene) -> dict:
+    """The scene as a JSON record (SI units in the keys), as stored in the sidecars."""
     return {
         "wheel_radius_m": s.wheel_radius,
         "rail_radius_m": s.rail_radius,
@@ -165,7 +216,7 @@ def _hertz_case() -> Case:
         ("rail_radius_m", "P0_N", "delta0_m", "F_at_delta0_N", "delta_at_P0_m"),
         tuple(HERTZ_SCENES),
         _hertz_point,
-        {k: _scene_dict(s) for k, s in HERTZ_SCENES.items()},
+        {k: scene_record(s) for k, s in HERTZ_SCENES.items()},
     )
 
 
@@ -195,7 +246,8 @@ def _fig5_case() -> Case:
         ("amplitude_m", "F_crest_N", "F_trough_N"),
         tuple(repr(float(a)) for a in FIG5_AMPLITUDES),
         _fig5_point,
-        {"scene": _scene_dict(S40), "wavelength_m": 3 * S40.semi_length},
+        {"scene": scene_record(S40), "wavelength_m": 3 * S40.semi_length},
+        scene=S40,
     )
 
 
@@ -238,18 +290,20 @@ def _fig6_point(cr: float) -> Callable[[str, dict, str], dict]:
 FIG6_FEM_MAX_F_ND = {10.0: 1.42, 1.0: 0.71, 0.3: 0.71}
 
 
-#: Fig. 6 bands (centre f_ND -> measured |fine - partner| [dB], the partner being the
-#: finest other FE level stored in the band) in which the finite-element reference is NOT
-#: converged to the tolerance of ``validation/test_reference.py`` (0.3 dB, 0.5 dB in dip
-#: bands below -15 dB). In the 1.0 band at CR 10 (the filter notch, -22 dB) resolutions 6
-#: and 8 differ by 0.632 dB (4 and 6 by 1.345 dB): H there is about 0.04-0.12 and the FE
-#: resolves it to about 0.005-0.01. Resolution 8 agrees with the Boussinesq reference
-#: within 0.02 dB in that band, and the comparisons use the Boussinesq reference there;
-#: a strict expected failure in ``validation/test_reference.py`` carries the figure, so a
-#: converged FE run shows up as an unexpected pass. (The 0.63 band, 0.346 dB between
-#: resolutions 4 and 6, is converged: 6 and 8 differ by 0.081 dB.)
-FEM_UNCONVERGED_BANDS: dict[str, dict[float, float]] = {
-    "fig6_cr10": {1.0: 0.632},
+#: Per reference model and case: the Fig. 6 bands (centre f_ND -> measured
+#: |fine - partner| [dB], the partner being the finest other level of that model stored in
+#: the band) in which the model's fine level is NOT converged to the tolerance of
+#: ``validation/test_reference.py`` (0.3 dB, 0.5 dB in dip bands below -15 dB). The only
+#: entry is the finite elements': in the 1.0 band at CR 10 (the filter notch, -22 dB)
+#: resolutions 6 and 8 differ by 0.632 dB (4 and 6 by 1.345 dB): H there is about
+#: 0.04-0.12 and the FE resolves it to about 0.005-0.01. Resolution 8 agrees with the
+#: Boussinesq reference within 0.02 dB in that band, and the comparisons use the
+#: Boussinesq reference there; a strict expected failure in
+#: ``validation/test_reference.py`` carries the figure, so a converged FE run shows up as
+#: an unexpected pass. (The 0.63 band, 0.346 dB between resolutions 4 and 6, is
+#: converged: 6 and 8 differ by 0.081 dB.)
+UNCONVERGED_BANDS: dict[str, dict[str, dict[float, float]]] = {
+    "fem": {"fig6_cr10": {1.0: 0.632}},
 }
 
 
@@ -284,12 +338,13 @@ def _fig6_case(cr: float) -> Case:
         ("f_nd", "wavelength_m", "amplitude_m", "q_crest_m", "q_trough_m", "H"),
         keys,
         _fig6_point(cr),
-        {"scene": _scene_dict(S40), "curvature_ratio": cr, "fem_max_f_nd": FIG6_FEM_MAX_F_ND[cr]},
+        {"scene": scene_record(S40), "curvature_ratio": cr, "fem_max_f_nd": FIG6_FEM_MAX_F_ND[cr]},
         subsets={"fem": tuple(k for k in keys if float(k) <= FIG6_FEM_MAX_F_ND[cr])},
         # q of a few nm: the smooth solve on the same mesh cancels the discretisation's
         # smooth error, and the load balance must fix the approach to 0.01 nm
         model_options={"fem": {"smooth_offset": True, "load_rtol": 1e-7}},
         level_subsets={("fem", "finer"): _keys_in_bands(keys, finer)} if finer else {},
+        scene=S40,
     )
 
 
@@ -359,7 +414,7 @@ def _dipped_case(load: float) -> Case:
         tuple(str(i) for i in range(chunks)),
         _dipped_point(load),
         {
-            "scene": _scene_dict(scene),
+            "scene": scene_record(scene),
             "depth_m": 3e-3,
             "half_length_m": 0.5,
             "extent_m": DIPPED_EXTENT,
@@ -368,6 +423,7 @@ def _dipped_case(load: float) -> Case:
         },
         subsets={"fem": tuple(f"cusp{i}" for i in range(n_fem))},
         model_options={"fem": {"group_span": 1.0}},  # one mesh per sweep of 5 positions
+        scene=scene,
     )
 
 
@@ -407,24 +463,16 @@ def generate(
     """
     if case not in CASES:
         raise ValueError(f"unknown case {case!r}; choose from {sorted(CASES)}")
-    if model not in LEVELS:
-        raise ValueError(f"unknown model {model!r}; choose from {sorted(LEVELS)}")
-    if level not in LEVELS[model]:
-        raise ValueError(
-            f"unknown level {level!r} for {model}; choose from {sorted(LEVELS[model])}"
-        )
+    info(model)  # ValueError naming the registered models
+    levels = LEVELS.get(model, {"default": {}})  # a model registered after this import
+    if level not in levels:
+        raise ValueError(f"unknown level {level!r} for {model}; choose from {sorted(levels)}")
     c = CASES[case]
-    options = {**c.model_options.get(model, {}), **LEVELS[model][level]}
+    stored_options = {**c.model_options.get(model, {}), **levels[level]}
+    options = run_options(model, stored_options)
     keys = c.keys_for(model, level)
-    if model == "fem":
-        options.setdefault("progress", False)
     stem = file_stem(case, model, level)
-    params = {
-        "case": c.parameters,
-        "model": model,
-        "level": level,
-        "options": {k: v for k, v in options.items() if k != "progress"},
-    }
+    params = {"case": c.parameters, "model": model, "level": level, "options": stored_options}
     cp = store.Checkpoint(stem, store.fingerprint(params), directory=Path(directory) / ".partial")
     from tqdm import tqdm
 

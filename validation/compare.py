@@ -1,7 +1,10 @@
 """Comparisons of every model with the reference, computed from the stored data files.
 
-Importable functions return numbers (tests and the report use them); plotting functions
-draw the seed's figure analogues from the same numbers, matplotlib imported inside.
+Every function returns numbers (tests and the report use them): the comparisons, the
+accuracy table and the curves of the seed's figure analogues (:func:`fig5_curves`,
+:func:`fig6_curves`, :func:`fig8_curves`), which the report draws
+(:mod:`reports.figures`). The models are those of the registry (:mod:`filters.models`),
+each at its stored level (:func:`validation.cases.stored_level`).
 
 The reference of a case is the first stored of :data:`REFERENCES` (the finite-element
 model at its fine level, else the Boussinesq solver at its fine level); every function
@@ -20,6 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from filters import bands
+from filters.models import cheapest_first, names
 from filters.scene import Scene
 
 from . import cases, store
@@ -32,28 +36,28 @@ __all__ = [
     "covers",
     "available",
     "dipped_point_comparison",
-    "unconverged_fem_bands",
+    "unconverged_bands",
+    "fig6_levels",
+    "dipped_levels",
     "BandComparison",
     "fig6_comparison",
     "fig8_comparison",
     "fig5_comparison",
     "hertz_errors",
     "accuracy_table",
-    "plot_fig5",
-    "plot_fig6",
-    "plot_fig8",
+    "fig5_curves",
+    "fig6_curves",
+    "fig8_curves",
 ]
 
-#: Reference models in order of preference: (model, level).
-REFERENCES: tuple[tuple[str, str], ...] = (("fem", "fine"), ("boussinesq", "fine"))
-#: Models compared with the reference, with the level of their stored output.
-MODELS: dict[str, str] = {
-    "mattress": "default",
-    "window": "default",
-    "remington": "default",
-    "boussinesq": "fine",
-    "fem": "fine",
-}
+#: Reference models in order of preference, (model, level): the registry's reference
+#: models, dearest (the most complete physics, the finite elements) first, at their fine
+#: level.
+REFERENCES: tuple[tuple[str, str], ...] = tuple(
+    (m, cases.stored_level(m)) for m in reversed(cheapest_first(names(reference=True)))
+)
+#: Every registered model with the level of its stored output (compared where stored).
+MODELS: dict[str, str] = {m: cases.stored_level(m) for m in names()}
 
 
 def available(case: str, model: str, level: str, *, directory: Path = store.REFERENCE_DIR) -> bool:
@@ -146,15 +150,15 @@ class BandComparison:
         return float(np.sqrt(np.nanmean(self.error_dB**2)))
 
 
-def unconverged_fem_bands(case: str, centres) -> np.ndarray:
-    """Mask of the band ``centres`` in which the FE reference of ``case`` is not converged
-    (:data:`validation.cases.FEM_UNCONVERGED_BANDS`)."""
+def unconverged_bands(case: str, centres, *models: str) -> np.ndarray:
+    """Mask of the band ``centres`` in which the fine level of any of ``models`` is not
+    converged for ``case`` (:data:`validation.cases.UNCONVERGED_BANDS`)."""
     c = np.asarray(centres, dtype=float)
-    bad = list(cases.FEM_UNCONVERGED_BANDS.get(case, {}))
+    bad = [b for m in models for b in cases.UNCONVERGED_BANDS.get(m, {}).get(case, {})]
     return np.array([any(np.isclose(ci, b, rtol=0.03) for b in bad) for ci in c], dtype=bool)
 
 
-def _fig6_levels(cols, centres=None) -> tuple[np.ndarray, np.ndarray]:
+def fig6_levels(cols, centres=None) -> tuple[np.ndarray, np.ndarray]:
     """Band levels [dB] of a stored Fig. 6 curve: every band of 0.1 ... 5 inside the
     stored f_ND range (a partial reference covers fewer), or the ``centres`` given."""
     f = np.asarray(cols["f_nd"], dtype=float)
@@ -175,22 +179,23 @@ def fig6_comparison(
 ) -> BandComparison:
     """Seed Fig. 6 analogue: one-third-octave cosine filter effect of ``model`` against the
     reference at a curvature ratio (tag "10", "1" or "0p3"). Both curves are smoothed the
-    same way from the same f_ND samples (|H|^2 averaged over each band, README, Definitions), over
-    the bands both cover (with the finite elements on either side, not the bands of
-    :data:`validation.cases.FEM_UNCONVERGED_BANDS`)."""
+    same way from the same f_ND samples (|H|^2 averaged over each band, README,
+    Definitions), over the bands both cover, less the bands where either model's fine level
+    is not converged (:data:`validation.cases.UNCONVERGED_BANDS`)."""
     case = f"fig6_cr{curvature_ratio_tag}"
     ref = reference or reference_for(case, directory=directory, exclude=model)
     rcols, _ = cases.load(case, *ref, directory=directory)
     mcols, _ = cases.load(case, model, MODELS[model], directory=directory)
-    c = np.intersect1d(_fig6_levels(rcols)[0], _fig6_levels(mcols)[0])  # bands both cover
-    if "fem" in (ref[0], model):  # not the bands where the FE is not converged
-        c = c[~unconverged_fem_bands(case, c)]
-    _, lr = _fig6_levels(rcols, c)
-    _, lm = _fig6_levels(mcols, c)
+    c = np.intersect1d(fig6_levels(rcols)[0], fig6_levels(mcols)[0])  # bands both cover
+    c = c[~unconverged_bands(case, c, ref[0], model)]  # not where either is unconverged
+    _, lr = fig6_levels(rcols, c)
+    _, lm = fig6_levels(mcols, c)
     return BandComparison(case, model, "/".join(ref), c, lm, lr)
 
 
-def _dipped_levels(cols, scene: Scene) -> tuple[np.ndarray, np.ndarray]:
+def dipped_levels(cols, scene: Scene) -> tuple[np.ndarray, np.ndarray]:
+    """Band centres (f_ND) and filter effect [dB] of a stored dipped-joint profile: the
+    band level of q minus that of r over the whole profile (README, Definitions)."""
     x, r, q = cols["x_c_m"], cols["r_m"], cols["q_m"]
     centres = bands.band_centres(0.1, 4.0)
     return bands.filter_effect(x, r, q, axis="f_nd", semi_length=scene.semi_length, centres=centres)
@@ -207,12 +212,12 @@ def fig8_comparison(
     the whole profile) of ``model`` against the first reference covering the whole
     profile, at 25, 50 or 100 kN."""
     case = f"dipped_{load_kN:g}kN"
-    scene = Scene(wheel_radius=0.46, load=load_kN * 1e3)
+    scene = cases.CASES[case].scene
     ref = reference or reference_for(case, directory=directory, exclude=model, complete=True)
     rcols, _ = cases.load(case, *ref, directory=directory)
     mcols, _ = cases.load(case, model, MODELS[model], directory=directory)
-    c, lr = _dipped_levels(rcols, scene)
-    _, lm = _dipped_levels(mcols, scene)
+    c, lr = dipped_levels(rcols, scene)
+    _, lm = dipped_levels(mcols, scene)
     return BandComparison(case, model, "/".join(ref), c, lm, lr)
 
 
@@ -291,28 +296,26 @@ def hertz_errors(
     }
 
 
-def _band_cases():
-    """(case, comparison factory(model, directory, reference), positions per stored point,
-    needs the whole profile) of the banded cases."""
-    out = [
-        (
-            f"fig6_cr{t}",
-            lambda m, d, ref, t=t: fig6_comparison(t, m, directory=d, reference=ref),
-            2,
-            False,
-        )
-        for t in ("10", "1", "0p3")
+def _band_cases() -> list[tuple[str, str, int]]:
+    """(case, kind "fig6" or "dipped", positions per stored point) of the banded cases."""
+    return [
+        (name, kind, 2 if kind == "fig6" else 1)
+        for name in cases.CASES
+        for kind in ("fig6", "dipped")
+        if name.startswith(kind)
     ]
-    out += [
-        (
-            f"dipped_{ld}kN",
-            lambda m, d, ref, ld=ld: fig8_comparison(ld, m, directory=d, reference=ref),
-            1,
-            True,
-        )
-        for ld in (25, 50, 100)
-    ]
-    return out
+
+
+def _band_comparison(case: str, kind: str, model: str, directory: Path, ref) -> BandComparison:
+    if kind == "fig6":
+        tag = case.removeprefix("fig6_cr")
+        return fig6_comparison(tag, model, directory=directory, reference=ref)
+    return fig8_comparison(_load_kN(case), model, directory=directory, reference=ref)
+
+
+def _load_kN(case: str) -> float:
+    """Nominal load [kN] of a one-scene case (its :attr:`validation.cases.Case.scene`)."""
+    return cases.CASES[case].scene.load / 1e3
 
 
 def accuracy_table(*, directory: Path = store.REFERENCE_DIR) -> list[dict]:
@@ -322,186 +325,144 @@ def accuracy_table(*, directory: Path = store.REFERENCE_DIR) -> list[dict]:
     from whatever is stored. Every stored reference of a case gets its rows."""
     rows = []
 
-    def add(
-        model,
-        level,
-        case,
-        reference,
-        per_point,
-        *,
-        max_db=np.nan,
-        rms_db=np.nan,
-        force_pct=np.nan,
-        q_um=np.nan,
-    ):
+    def add(model, level, case, reference, per_point, **errors):
         cols, _ = cases.load(case, model, level, directory=directory)
         rows.append(
             {
                 "model": model,
                 "case": case,
                 "reference": reference,
-                "max_dB": max_db,
-                "rms_dB": rms_db,
-                "force_error_pct": force_pct,
-                "max_q_error_um": q_um,
+                "max_dB": errors.get("max_dB", np.nan),
+                "rms_dB": errors.get("rms_dB", np.nan),
+                "force_error_pct": errors.get("force_error_pct", np.nan),
+                "max_q_error_um": errors.get("max_q_error_um", np.nan),
                 "seconds_per_position": float(np.mean(cols["wall_time_s"]) / per_point),
             }
         )
 
     for model, level in MODELS.items():
-        for case, comparison, per_point, whole in _band_cases():
+        for case, kind, per_point in _band_cases():
             if not available(case, model, level, directory=directory):
                 continue
             for ref in references_for(case, directory=directory, exclude=model):
-                if not whole or (covers(case, ref[0]) and covers(case, model)):
-                    c = comparison(model, directory, ref)
+                if kind == "fig6" or (covers(case, ref[0]) and covers(case, model)):
+                    c = _band_comparison(case, kind, model, directory, ref)
                     add(
                         model,
                         level,
                         case,
                         c.reference,
                         per_point,
-                        max_db=c.max_error_dB,
-                        rms_db=c.rms_error_dB,
+                        max_dB=c.max_error_dB,
+                        rms_dB=c.rms_error_dB,
                     )
                 else:
-                    load_kn = int(case.split("_")[1][:-2])
-                    d = dipped_point_comparison(load_kn, model, directory=directory, reference=ref)
-                    add(model, level, case, d["reference"], per_point, q_um=1e6 * d["max_error_m"])
+                    d = dipped_point_comparison(
+                        _load_kN(case), model, directory=directory, reference=ref
+                    )
+                    q_um = 1e6 * d["max_error_m"]
+                    add(model, level, case, d["reference"], per_point, max_q_error_um=q_um)
         case = "fig5_load_amplitude"
         if not available(case, model, level, directory=directory):
             continue
         for ref in references_for(case, directory=directory, exclude=model):
             d = fig5_comparison(model, directory=directory, reference=ref)
             err = np.concatenate([d["crest_error"], d["trough_error"]])
-            add(
-                model, level, case, d["reference"], 2, force_pct=float(100 * np.nanmax(np.abs(err)))
-            )
+            pct = float(100 * np.nanmax(np.abs(err)))
+            add(model, level, case, d["reference"], 2, force_error_pct=pct)
     return rows
 
 
-# --- figures ---------------------------------------------------------------------------
-def _plt():
-    from reports.figures import _pyplot
-
-    return _pyplot()
-
-
-def plot_fig5(path: Path, *, directory: Path = store.REFERENCE_DIR) -> Path:
-    """Seed Fig. 5 analogue from the stored data."""
-    from reports.figures import _save
-
-    plt = _plt()
-    fig, ax = plt.subplots()
-    ref = None
-    for model in MODELS:
-        if not available("fig5_load_amplitude", model, MODELS[model], directory=directory):
-            continue
-        c, _ = cases.load("fig5_load_amplitude", model, MODELS[model], directory=directory)
-        amp = c["amplitude_m"] * 1e6
-        (ln,) = ax.plot(amp, c["F_crest_N"] / 1e3, "-^", ms=3, label=f"{model} crest")
-        ax.plot(
-            amp, c["F_trough_N"] / 1e3, "--v", ms=3, color=ln.get_color(), label=f"{model} trough"
-        )
-        ref = c
-    if ref is not None:
-        s = cases.S40
-        amp = ref["amplitude_m"]
-        ax.plot(
-            amp * 1e6,
-            (s.load + s.stiffness * amp) / 1e3,
-            ":",
-            color="k",
-            label="no filter (linearised Hertz)",
-        )
-        ax.plot(amp * 1e6, (s.load - s.stiffness * amp) / 1e3, ":", color="k")
-        ax.axhline(s.load / 1e3, color="grey", lw=0.8, label="contact with plane")
-    ax.set_xlabel("cosine amplitude [um]")
-    ax.set_ylabel("contact force at delta0 = 40 um [kN]")
-    ax.set_title("Load versus amplitude, wavelength 3a (seed Fig. 5 analogue)")
-    ax.legend(fontsize=7, ncol=2)
-    return _save(fig, path)
-
-
-def plot_fig6(path: Path, tag: str, *, directory: Path = store.REFERENCE_DIR) -> Path:
-    """Seed Fig. 6 analogue (one curvature ratio) from the stored data."""
-    from reports.figures import _save
-
-    plt = _plt()
-    fig, ax = plt.subplots()
-    case = f"fig6_cr{tag}"
+# --- curves of the figure analogues --------------------------------------------------------
+def _stored(case: str, directory: Path, *, complete: bool = False):
+    """(model, columns) of every model stored for ``case`` at its level (covering every
+    point of the case when ``complete``), in registry order."""
     for model, level in MODELS.items():
-        if not available(case, model, level, directory=directory):
-            continue
-        cols, _ = cases.load(case, model, level, directory=directory)
-        c, lv = _fig6_levels(cols)
-        ax.semilogx(c, lv, marker="o", ms=3, label=model)
-    ax.set_xlabel("f_ND = 2a/lambda")
-    ax.set_ylabel("filter effect [dB]")
-    ax.set_title(
-        f"Cosine filter effect, curvature ratio {tag.replace('p', '.')} (seed Fig. 6 analogue)"
-    )
-    ax.legend(fontsize=8)
-    return _save(fig, path)
+        if available(case, model, level, directory=directory) and (
+            not complete or covers(case, model)
+        ):
+            yield model, cases.load(case, model, level, directory=directory)[0]
 
 
-def plot_fig8(path: Path, load_kN: int, *, directory: Path = store.REFERENCE_DIR) -> Path:
-    """Seed Fig. 8 analogue (one load) from the stored data, with the CR = 10 cosine
-    reference for comparison as in the seed; beside it, q - r across the cusp for every
-    model at the positions of a reference covering only the cusp (the finite elements)."""
-    from reports.figures import _save
+def fig5_curves(*, directory: Path = store.REFERENCE_DIR) -> dict:
+    """Seed Fig. 5 analogue: blocked force on crest and trough against amplitude, every
+    stored model.
 
-    plt = _plt()
+    Returns
+    -------
+    dict
+        ``models``: model -> {``amplitude_m``, ``F_crest_N``, ``F_trough_N``}; and, where
+        any model is stored, the linearised Hertz force without filtering
+        ``no_filter_crest_N``/``no_filter_trough_N`` (P0 +- K A) at ``amplitude_m``,
+        and the load on a plane ``P0_N`` [N].
+    """
+    case = "fig5_load_amplitude"
+    out: dict = {"models": {}}
+    for model, c in _stored(case, directory):
+        out["models"][model] = {k: c[k] for k in ("amplitude_m", "F_crest_N", "F_trough_N")}
+    if out["models"]:
+        s = cases.CASES[case].scene
+        amp = next(reversed(out["models"].values()))["amplitude_m"]
+        out.update(
+            amplitude_m=amp,
+            no_filter_crest_N=s.load + s.stiffness * amp,
+            no_filter_trough_N=s.load - s.stiffness * amp,
+            P0_N=s.load,
+        )
+    return out
+
+
+def fig6_curves(tag: str, *, directory: Path = store.REFERENCE_DIR) -> dict[str, tuple]:
+    """Seed Fig. 6 analogue at one curvature ratio (tag "10", "1" or "0p3"): model ->
+    (band centres f_ND, filter effect [dB]) of every stored model (:func:`fig6_levels`)."""
+    return {m: fig6_levels(c) for m, c in _stored(f"fig6_cr{tag}", directory)}
+
+
+def fig8_curves(load_kN: float, *, directory: Path = store.REFERENCE_DIR) -> dict:
+    """Seed Fig. 8 analogue at one load (25, 50 or 100 kN).
+
+    Returns
+    -------
+    dict
+        ``levels``: model -> (band centres f_ND, filter effect [dB]) of every stored model
+        covering the whole profile (:func:`dipped_levels`); ``cosine``: (reference
+        "model/level", centres, levels) of the CR 10 cosine (the seed's comparison), or
+        None; ``cusp``: where a reference covers only the cusp (the finite elements),
+        {``reference``, ``semi_length_m``, ``models``: model -> (x_c [m], q - r [m]) at
+        that reference's positions}, else None.
+    """
     case = f"dipped_{load_kN:g}kN"
-    partial = [ref for ref in references_for(case, directory=directory) if not covers(case, ref[0])]
-    fig, axes = plt.subplots(1, 2 if partial else 1, figsize=(11 if partial else 6.4, 4.8))
-    axes = np.atleast_1d(axes)
-    ax = axes[0]
-    scene = Scene(wheel_radius=0.46, load=load_kN * 1e3)
-    for model, level in MODELS.items():
-        if not available(case, model, level, directory=directory) or not covers(case, model):
-            continue
-        cols, _ = cases.load(case, model, level, directory=directory)
-        c, lv = _dipped_levels(cols, scene)
-        ax.semilogx(c, lv, marker="o", ms=3, label=model)
+    scene = cases.CASES[case].scene
+    out: dict = {
+        "levels": {m: dipped_levels(c, scene) for m, c in _stored(case, directory, complete=True)},
+        "cosine": None,
+        "cusp": None,
+    }
     try:
         ref = reference_for("fig6_cr10", directory=directory, complete=True)
         cols, _ = cases.load("fig6_cr10", *ref, directory=directory)
-        c, lv = _fig6_levels(cols)
-        ax.semilogx(c, lv, ":", color="k", label=f"cosine CR 10 ({ref[0]})")
+        out["cosine"] = ("/".join(ref), *fig6_levels(cols))
     except store.ReferenceDataError:
         pass
-    ax.set_xlabel("f_ND = 2a/lambda (a on a flat rail)")
-    ax.set_ylabel("filter effect [dB]")
-    ax.set_title(f"Dipped joint filter effect, {load_kN:g} kN (seed Fig. 8 analogue)")
-    ax.legend(fontsize=8)
+    partial = [ref for ref in references_for(case, directory=directory) if not covers(case, ref[0])]
     if partial:
-        ax = axes[1]
         rc, _ = cases.load(case, *partial[0], directory=directory)
-        a = scene.semi_length
-        for model, level in MODELS.items():
-            if not available(case, model, level, directory=directory):
-                continue
+        cusp = {}
+        for model, _cols in _stored(case, directory):
             if model == partial[0][0]:
-                ax.plot(rc["x_c_m"] / a, 1e6 * (rc["q_m"] - rc["r_m"]), "ko", ms=4, label=model)
+                cusp[model] = (rc["x_c_m"], rc["q_m"] - rc["r_m"])
                 continue
             d = dipped_point_comparison(load_kN, model, directory=directory, reference=partial[0])
-            ax.plot(d["x_c_m"] / a, 1e6 * (d["q_m"] - rc["r_m"]), "-", label=model)
-        ax.set_xlabel("wheel position x_c / a")
-        ax.set_ylabel("q - r [um]")
-        ax.set_title(f"across the cusp ({'/'.join(partial[0])} positions)")
-        ax.legend(fontsize=8)
-    return _save(fig, path)
+            cusp[model] = (d["x_c_m"], d["q_m"] - rc["r_m"])
+        out["cusp"] = {
+            "reference": "/".join(partial[0]),
+            "semi_length_m": scene.semi_length,
+            "models": cusp,
+        }
+    return out
 
 
 if __name__ == "__main__":
-    import sys
-
-    out = Path(sys.argv[1] if len(sys.argv) > 1 else "out/compare")
-    print(plot_fig5(out / "fig5.png"))
-    for t in ("10", "1", "0p3"):
-        print(plot_fig6(out / f"fig6_cr{t}.png", t))
-    for ld in (25, 50, 100):
-        print(plot_fig8(out / f"fig8_{ld}kN.png", ld))
     for row in accuracy_table():
         print(row)
+    print("the figure analogues are drawn by 'contact-filters report'")

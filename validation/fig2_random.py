@@ -7,7 +7,8 @@ P = 50 kN) with its 2-D mattress (centre line only) and Remington and Webb's 3-D
 to 5 dB, the band-average difference below 2 dB. Here the measured sets are replaced by
 seeded synthetic realisations (:mod:`filters.random_field`): the cast-iron block braked
 wheel spectrum along x on every line and Remington's lateral coherence
-sin(alpha k dy)/(alpha k dy) across, and every model of the suite is run on them:
+sin(alpha k dy)/(alpha k dy) across, and every model of the suite that a whole
+realisation affords (:data:`MODELS`) is run on them:
 
 - ``mattress``  2-D mattress on the centre line (y = 0);
 - ``dprs``      3-D DPRS on all lines (:mod:`filters.dprs`);
@@ -17,6 +18,11 @@ sin(alpha k dy)/(alpha k dy) across, and every model of the suite is run on them
   wavenumber, still far above the highest band);
 - ``window``    rectangular window on the centre line;
 - ``remington`` Remington's analytical filter with the generator's alpha, centre line.
+
+The models come from the registry (:mod:`filters.models`): line models take the centre
+line, the others the 2-D map; a model taking the lateral coherence ``alpha`` gets the
+generator's; the reference model among them (the Boussinesq solver) is evaluated every
+``boussinesq_step``-th sample at ``boussinesq_resolution``.
 
 Method. Each realisation is one period of length ``length`` (periodic by construction),
 extended periodically by a margin for the models' windows; every model is evaluated at
@@ -34,11 +40,14 @@ positions) is out of reach; instead a short periodic realisation carrying only t
 the FE at two mesh resolutions, wheel positions covering exactly one period (no leakage),
 so the FE arbitrates between the 2-D and 3-D answers in those bands.
 
-Results go to ``validation/reference/fig2_random/`` (one CSV per model with every
-realisation and the mean, and ``summary.csv`` with the 2-D/3-D differences), each with
-a provenance header; :func:`plot` draws the figure from those files.
+Results go to ``validation/reference/fig2_random/`` through the data layer
+(:func:`validation.store.write`: full precision, a sidecar with parameters, provenance
+and checksum): one table per model with every realisation and the mean, ``summary``
+with the 2-D/3-D differences, ``sensitivity`` and ``fem_bands``. The report draws the
+figure from those files (:func:`reports.figures.plot_fig2`).
 
-Run ``python -m validation.fig2_random`` to recompute, store and plot.
+Run ``python -m validation.fig2_random`` to recompute and store (``... fem`` for the
+finite-element band check).
 
 References
 ----------
@@ -47,11 +56,6 @@ Seed section 2.5 and Fig. 2; Remington and Webb, J. Sound Vib. 193 (1996) 83-102
 
 from __future__ import annotations
 
-import csv
-import datetime as _dt
-import io
-import platform
-import subprocess
 import sys
 import time
 from dataclasses import dataclass, field
@@ -60,9 +64,11 @@ from pathlib import Path
 import numpy as np
 
 from filters import Scene, _validate, bands, random_field
-from filters._io import write_atomic
-from filters.models import get_model
+from filters.models import get_model, info, names
 from filters.roughness import load_spectrum
+
+from . import cases
+from . import store as _store
 
 __all__ = [
     "MODELS",
@@ -71,20 +77,26 @@ __all__ = [
     "compute",
     "store",
     "load",
-    "plot",
+    "load_summary",
     "divergence",
     "sensitivity",
     "store_sensitivity",
+    "load_sensitivity",
     "compute_fem_bands",
     "store_fem_bands",
     "load_fem_bands",
 ]
 
-#: Models of the figure, in plotting order (add "fem" here when it is affordable).
-MODELS: tuple[str, ...] = ("mattress", "dprs", "boussinesq", "window", "remington")
+#: Largest registry cost per wheel position [s] of a model run on the whole realisations
+#: (2500 positions each): every model but the finite elements (30 s per position).
+MAX_COST_S = 1.0
+#: Models of the figure, in registry order.
+MODELS: tuple[str, ...] = tuple(m for m in names() if info(m).cost <= MAX_COST_S)
 
 #: Where the reference results live.
-REFERENCE_DIR = Path(__file__).resolve().parent / "reference" / "fig2_random"
+REFERENCE_DIR = _store.REFERENCE_DIR / "fig2_random"
+#: The command that regenerates them.
+COMMAND = "python -m validation.fig2_random"
 
 #: Seed Fig. 2 scene: R = 0.46 m (wheel and rail), P = 50 kN; 100 km/h.
 WHEEL_RADIUS = 0.46
@@ -109,31 +121,43 @@ class Fig2Result:
     effect : dict[str, ndarray]
         Model name -> filter effect [dB], shape (realisations, bands).
     parameters : dict
-        Scene, generator and numerical parameters (for the provenance header).
+        Scene, generator and numerical parameters (stored in the sidecars).
     timings : dict[str, float]
         Wall time per model [s].
+    provenance : dict
+        Of the stored files read back (:func:`validation.store.provenance`); empty for
+        a fresh computation.
     """
 
     frequency: np.ndarray
     effect: dict[str, np.ndarray]
     parameters: dict
     timings: dict[str, float] = field(default_factory=dict)
+    provenance: dict = field(default_factory=dict)
 
     def mean(self, model: str) -> np.ndarray:
         """Mean over realisations of the filter effect [dB] per band."""
         return self.effect[model].mean(axis=0)
 
 
-#: Models that take the centre line only (the others take the 2-D map).
-LINE_MODELS = ("mattress", "window", "remington")
-
-
-def _equivalent_roughness(name, mod, scene, xe, re, y, pos, kw) -> np.ndarray:
-    """q [m] of model ``name`` at ``pos``: the centre line for the line models, else the
-    2-D map of every line."""
-    if name in LINE_MODELS:
+def _equivalent_roughness(model, scene, xe, re, y, pos, kw) -> np.ndarray:
+    """q [m] of ``model`` at ``pos``: the centre line for a line model (registry tag),
+    else the 2-D map of every line."""
+    mod = get_model(model)
+    if info(model).lines == "one":
         return mod.equivalent_roughness(scene, xe, re[:, y.size // 2].copy(), positions=pos, **kw)
     return mod.equivalent_roughness(scene, xe, re, positions=pos, lateral=y, **kw)
+
+
+def _options(model: str, alpha: float, boussinesq_resolution: float, **run) -> dict:
+    """Options of ``model`` in the figure: the generator's ``alpha`` where the model takes
+    it, ``boussinesq_resolution`` for a reference model, and the run options."""
+    kw: dict = {}
+    if cases.accepts(model, "alpha"):
+        kw["alpha"] = alpha
+    if info(model).reference:
+        kw["resolution"] = boussinesq_resolution
+    return cases.run_options(model, kw, **run)
 
 
 def compute(
@@ -229,16 +253,11 @@ def compute(
     for i in range(realisations):
         xe, re = random_field.extend_periodic(x, rough[i], margin=margin)
         for name in models:
-            mod = get_model(name)
-            step = boussinesq_step if name == "boussinesq" else 1
+            step = boussinesq_step if info(name).reference else 1
             pos = x[::step]
-            kw: dict = {}
-            if name == "remington":
-                kw["alpha"] = alpha
-            if name == "boussinesq":
-                kw["resolution"] = boussinesq_resolution
+            kw = _options(name, alpha, boussinesq_resolution)
             t0 = time.perf_counter()
-            q = _equivalent_roughness(name, mod, scene, xe, re, y, pos, kw)
+            q = _equivalent_roughness(name, scene, xe, re, y, pos, kw)
             timings[name] += time.perf_counter() - t0
             _, eff = bands.filter_effect(
                 xe, re[:, centre], q, positions=pos, axis="frequency", speed=speed, centres=centres
@@ -275,6 +294,8 @@ def compute(
 
 #: Bands [Hz] of the finite-element check (the seed's 2-D/3-D divergence region).
 FEM_BANDS_HZ = (2500.0, 3150.0, 4000.0)
+#: The model of that check (its columns are ``fem_res<N>_dB``).
+FEM = "fem"
 
 
 def _check_common(lines, min_lines, half_width, alpha, speed, boussinesq_resolution) -> None:
@@ -354,19 +375,15 @@ def compute_fem_bands(
     xe = np.arange(-reps * samples, (reps + 1) * samples) * dx
     re = np.tile(rough, (2 * reps + 1, 1))
     pos = x[::position_step]
-    runs = [(m, get_model(m), {}) for m in models]
-    runs += [(f"fem_res{r:g}", get_model("fem"), {"resolution": r}) for r in fem_resolutions]
+    runs = [(m, m, _options(m, alpha, boussinesq_resolution)) for m in models]
+    runs += [
+        (f"{FEM}_res{r:g}", FEM, cases.run_options(FEM, {"resolution": r}, progress=progress))
+        for r in fem_resolutions
+    ]
     effect, timings = {}, {}
-    for name, mod, kw in runs:
-        kw = dict(kw)
-        if name == "remington":
-            kw["alpha"] = alpha
-        if name == "boussinesq":
-            kw["resolution"] = boussinesq_resolution
-        if name.startswith("fem"):
-            kw["progress"] = progress
+    for name, model, kw in runs:
         t0 = time.perf_counter()
-        q = _equivalent_roughness(name, mod, scene, xe, re, y, pos, kw)
+        q = _equivalent_roughness(model, scene, xe, re, y, pos, kw)
         timings[name] = time.perf_counter() - t0
         _, eff = bands.filter_effect(
             xe, re[:, centre], q, positions=pos, axis="frequency", speed=speed, centres=centres
@@ -395,32 +412,42 @@ def compute_fem_bands(
     return Fig2Result(centres, effect, params, timings)
 
 
-def store_fem_bands(result: Fig2Result, directory: Path = REFERENCE_DIR) -> Path:
-    """Write :func:`compute_fem_bands` to ``fem_bands.csv`` (atomically, provenance header)."""
-    head = "".join(f"# {line}\n" for line in _provenance(result))
-    head = head.replace(
-        "validation.fig2_random.compute)", "validation.fig2_random.compute_fem_bands)"
+def _write(stem, columns, result: Fig2Result, description, directory, **kw) -> Path:
+    return _store.write(
+        stem,
+        columns,
+        description=description,
+        parameters=result.parameters,
+        directory=directory,
+        **kw,
     )
-    buf = io.StringIO()
-    w = csv.writer(buf, lineterminator="\n")
-    names = list(result.effect)
-    w.writerow(["frequency_Hz", *[f"{m}_dB" for m in names]])
-    for j, f in enumerate(result.frequency):
-        w.writerow([f"{f:.6g}", *[f"{result.effect[m][0, j]:.4f}" for m in names]])
-    path = Path(directory) / "fem_bands.csv"
-    write_atomic(path, head + buf.getvalue())
-    return path
+
+
+def _read(stem: str, directory: Path, command: str = COMMAND):
+    return _store.read(stem, directory=Path(directory), hint=command)
+
+
+def store_fem_bands(result: Fig2Result, directory: Path = REFERENCE_DIR) -> Path:
+    """Write :func:`compute_fem_bands` to ``fem_bands.csv`` with its sidecar
+    (:func:`validation.store.write`)."""
+    cols = {"frequency_Hz": result.frequency}
+    cols.update({f"{m}_dB": eff[0] for m, eff in result.effect.items()})
+    return _write(
+        "fem_bands",
+        cols,
+        result,
+        "Seed Fig. 2 analogue, finite-element band check: filter effect [dB] per band of "
+        "every model and of the FE at two resolutions on a short periodic realisation "
+        "(validation.fig2_random.compute_fem_bands)",
+        directory,
+        statistics={f"time_{k}_s": v for k, v in result.timings.items()},
+        wall_time_s=sum(result.timings.values()),
+    )
 
 
 def load_fem_bands(directory: Path = REFERENCE_DIR) -> dict[str, np.ndarray]:
-    """Read ``fem_bands.csv``: column name -> values (``frequency_Hz``, ``<model>_dB``)."""
-    path = Path(directory) / "fem_bands.csv"
-    if not path.exists():
-        raise FileNotFoundError(f"{path} missing: run python -m validation.fig2_random fem")
-    lines = [ln for ln in path.read_text().splitlines() if not ln.startswith("#")]
-    names = lines[0].split(",")
-    table = np.array([[float(c) for c in ln.split(",")] for ln in lines[1:]])
-    return {n: table[:, i] for i, n in enumerate(names)}
+    """Read ``fem_bands``: column name -> values (``frequency_Hz``, ``<model>_dB``)."""
+    return _read("fem_bands", directory, f"{COMMAND} fem")[0]
 
 
 def divergence(
@@ -491,164 +518,101 @@ def sensitivity(*, alphas=(0.1, 0.5, 1.0), line_counts=(7, 13), **kwargs) -> lis
     return rows
 
 
-def store_sensitivity(rows: list[dict], directory: Path = REFERENCE_DIR) -> Path:
-    """Write :func:`sensitivity` rows to ``sensitivity.csv`` (atomically)."""
-    buf = io.StringIO()
-    buf.write(
-        "# 2-D mattress vs 3-D DPRS divergence (threshold 1 dB) for other lateral "
-        "coherences alpha and line spacings; otherwise as the Fig. 2 analogue\n"
+def store_sensitivity(
+    rows: list[dict], directory: Path = REFERENCE_DIR, *, wall_time_s: float = 0.0
+) -> Path:
+    """Write :func:`sensitivity` rows to ``sensitivity.csv`` with its sidecar."""
+    return _store.write(
+        "sensitivity",
+        {k: np.array([r[k] for r in rows], dtype=float) for k in rows[0]},
+        description="2-D mattress vs 3-D DPRS divergence (threshold 1 dB) for other lateral "
+        "coherences alpha and line spacings; otherwise as the Fig. 2 analogue "
+        "(validation.fig2_random.sensitivity)",
+        parameters={"alphas": sorted({r["alpha"] for r in rows}), "threshold_dB": 1.0},
+        wall_time_s=wall_time_s,
+        directory=directory,
     )
-    buf.write(
-        "# produced by: python -m validation.fig2_random (validation.fig2_random.sensitivity)\n"
-    )
-    w = csv.writer(buf, lineterminator="\n")
-    keys = list(rows[0])
-    w.writerow(keys)
-    for r in rows:
-        w.writerow([f"{r[k]:.6g}" for k in keys])
-    path = Path(directory) / "sensitivity.csv"
-    write_atomic(path, buf.getvalue())
-    return path
 
 
-def _provenance(result: Fig2Result) -> list[str]:
-    try:
-        rev = subprocess.run(
-            ["git", "rev-parse", "HEAD"],
-            capture_output=True,
-            text=True,
-            cwd=Path(__file__).resolve().parent,
-            timeout=10,
-        )
-        git = rev.stdout.strip() if rev.returncode == 0 else "uncommitted"
-    except (OSError, subprocess.SubprocessError):
-        git = "unknown"
-    import numba
-    import scipy
-
-    lines = [
-        "Seed Fig. 2 analogue: filter effect [dB] of random block-braked wheel roughness",
-        "produced by: python -m validation.fig2_random (validation.fig2_random.compute)",
-        f"date_utc: {_dt.datetime.now(_dt.UTC).isoformat(timespec='seconds')}",
-        f"git_revision: {git}",
-        f"python: {platform.python_version()}; numpy {np.__version__}; scipy "
-        f"{scipy.__version__}; numba {numba.__version__}",
-    ]
-    lines += [f"{k}: {v}" for k, v in result.parameters.items()]
-    lines += [f"time_{k}_s: {v:.2f}" for k, v in result.timings.items()]
-    return lines
+def load_sensitivity(directory: Path = REFERENCE_DIR) -> dict[str, np.ndarray]:
+    """Read ``sensitivity``: column name -> values (one row per case)."""
+    return _read("sensitivity", directory)[0]
 
 
 def store(result: Fig2Result, directory: Path = REFERENCE_DIR) -> list[Path]:
-    """Write one CSV per model and ``summary.csv`` (atomically) with provenance headers.
+    """Write one table per model (``<model>.csv``: every realisation and the mean) and
+    ``summary.csv`` (the means and the 2-D/3-D difference), each with its sidecar.
 
     Returns
     -------
     list of Path
-        The files written.
+        The CSV files written.
     """
-    directory = Path(directory)
-    head = "".join(f"# {line}\n" for line in _provenance(result))
-    nreal = next(iter(result.effect.values())).shape[0]
     written = []
     for name, eff in result.effect.items():
-        buf = io.StringIO()
-        w = csv.writer(buf, lineterminator="\n")
-        w.writerow(["frequency_Hz", *[f"realisation_{i + 1}_dB" for i in range(nreal)], "mean_dB"])
-        for j, f in enumerate(result.frequency):
-            w.writerow(
-                [f"{f:.6g}", *[f"{eff[i, j]:.4f}" for i in range(nreal)], f"{eff[:, j].mean():.4f}"]
+        cols = {"frequency_Hz": result.frequency}
+        cols.update({f"realisation_{i + 1}_dB": row for i, row in enumerate(eff)})
+        cols["mean_dB"] = eff.mean(axis=0)
+        written.append(
+            _write(
+                name,
+                cols,
+                result,
+                f"Seed Fig. 2 analogue: filter effect [dB] of random block-braked wheel "
+                f"roughness, model {name} (validation.fig2_random.compute)",
+                directory,
+                wall_time_s=result.timings.get(name, 0.0),
             )
-        path = directory / f"{name}.csv"
-        write_atomic(path, head + f"# model: {name}\n" + buf.getvalue())
-        written.append(path)
+        )
     if {"mattress", "dprs"} <= set(result.effect):
-        div = divergence(result)
-        buf = io.StringIO()
-        w = csv.writer(buf, lineterminator="\n")
-        names = list(result.effect)
-        w.writerow(["frequency_Hz", *[f"{m}_mean_dB" for m in names], "mattress_minus_dprs_dB"])
-        d = result.mean("mattress") - result.mean("dprs")
-        for j, f in enumerate(result.frequency):
-            w.writerow([f"{f:.6g}", *[f"{result.mean(m)[j]:.4f}" for m in names], f"{d[j]:.4f}"])
-        extra = "".join(f"# divergence_{k}: {v:.4g}\n" for k, v in div.items())
-        path = directory / "summary.csv"
-        write_atomic(path, head + extra + buf.getvalue())
-        written.append(path)
+        cols = {"frequency_Hz": result.frequency}
+        cols.update({f"{m}_mean_dB": result.mean(m) for m in result.effect})
+        cols["mattress_minus_dprs_dB"] = result.mean("mattress") - result.mean("dprs")
+        written.append(
+            _write(
+                "summary",
+                cols,
+                result,
+                "Seed Fig. 2 analogue: mean filter effect [dB] per model and the 2-D "
+                "mattress minus 3-D DPRS difference (validation.fig2_random.compute)",
+                directory,
+                statistics={f"divergence_{k}": v for k, v in divergence(result).items()},
+                wall_time_s=sum(result.timings.values()),
+            )
+        )
     return written
 
 
 def load(directory: Path = REFERENCE_DIR, models=MODELS) -> Fig2Result:
     """Read stored results back (the models whose files exist)."""
     directory = Path(directory)
-    effect, freq, params = {}, None, {}
+    effect, freq, params, timings, prov = {}, None, {}, {}, {}
     for name in models:
-        path = directory / f"{name}.csv"
-        if not path.exists():
+        if _store.status(name, directory=directory) == "missing":
             continue
-        rows = [ln for ln in path.read_text().splitlines()]
-        for ln in rows:
-            if ln.startswith("# ") and ": " in ln:
-                k, v = ln[2:].split(": ", 1)
-                params.setdefault(k, v)
-        data = [ln for ln in rows if not ln.startswith("#")]
-        table = np.array([[float(c) for c in ln.split(",")] for ln in data[1:]])
-        freq = table[:, 0]
-        effect[name] = table[:, 1:-1].T
+        cols, meta = _read(name, directory)
+        freq = cols["frequency_Hz"]
+        effect[name] = np.array([v for k, v in cols.items() if k.startswith("realisation_")])
+        params, prov = meta["parameters"], meta["provenance"]
+        timings[name] = meta["wall_time_s"]
     if not effect:
-        raise FileNotFoundError(
-            f"no Fig. 2 results in {directory}: run python -m validation.fig2_random"
-        )
-    return Fig2Result(freq, effect, params)
+        raise FileNotFoundError(f"no Fig. 2 results in {directory}: run {COMMAND}")
+    return Fig2Result(freq, effect, params, timings, prov)
 
 
-def plot(result: Fig2Result | None = None, path: Path | None = None):
-    """Draw the figure (per-realisation dotted, means solid); returns the matplotlib Figure."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    result = load() if result is None else result
-    fig, ax = plt.subplots(figsize=(7.5, 4.8), dpi=120)
-    colours = dict(mattress="C0", dprs="C3", boussinesq="k", window="C2", remington="C1")
-    label = dict(
-        mattress="2-D mattress (centre line)",
-        dprs="3-D DPRS (all lines)",
-        boussinesq="Boussinesq (2-D map)",
-        window="rectangular window",
-        remington="Remington",
-    )
-    for name, eff in result.effect.items():
-        c = colours.get(name, None)
-        if name in ("mattress", "dprs"):
-            for row in eff:
-                ax.semilogx(result.frequency, row, ":", color=c, lw=0.8, alpha=0.7)
-        ax.semilogx(
-            result.frequency,
-            eff.mean(axis=0),
-            "-",
-            color=c,
-            lw=2 if name in ("mattress", "dprs") else 1.2,
-            label=label.get(name, name),
-        )
-    ax.axvline(2500.0, color="0.6", lw=0.8, ls="--")
-    ax.text(
-        2600.0, ax.get_ylim()[0] + 1, "seed: 2-D/3-D\ndiverge ~2.5 kHz", fontsize=7, color="0.4"
-    )
-    ax.set_xlabel("frequency at 100 km/h [Hz]")
-    ax.set_ylabel("contact filter effect [dB]")
-    ax.set_title("R = 0.46 m, P = 50 kN, block-braked wheel roughness (synthetic)")
-    ax.grid(True, which="both", lw=0.3)
-    ax.legend(fontsize=8, loc="lower left")
-    fig.tight_layout()
-    if path is not None:
-        fig.savefig(path)
-    return fig
+def load_summary(directory: Path = REFERENCE_DIR) -> tuple[dict[str, np.ndarray], dict]:
+    """Read ``summary``: (column name -> values, divergence figures of :func:`divergence`)."""
+    cols, meta = _read("summary", directory)
+    div = {
+        k.removeprefix("divergence_"): v
+        for k, v in meta["statistics"].items()
+        if k.startswith("divergence_")
+    }
+    return cols, div
 
 
 def main(argv=None) -> int:
-    """Recompute, store and plot (``python -m validation.fig2_random``); with the argument
+    """Recompute and store (``python -m validation.fig2_random``); with the argument
     ``fem`` only the finite-element band check (:func:`compute_fem_bands`)."""
     argv = sys.argv[1:] if argv is None else argv
     if argv and argv[0] == "fem":
@@ -662,13 +626,12 @@ def main(argv=None) -> int:
         print("wrote", p)
     print("divergence:", divergence(result))
     print("timings [s]:", {k: round(v, 2) for k, v in result.timings.items()})
-    png = REFERENCE_DIR / "fig2_random.png"
-    plot(result, png)
-    print("wrote", png)
+    t0 = time.perf_counter()
     rows = sensitivity()
-    print("wrote", store_sensitivity(rows))
+    print("wrote", store_sensitivity(rows, wall_time_s=time.perf_counter() - t0))
     for r in rows:
         print({k: round(v, 3) for k, v in r.items()})
+    print("the figure is drawn by 'contact-filters report' (section: Fig. 2 analogue)")
     return 0
 
 

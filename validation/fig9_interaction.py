@@ -12,12 +12,50 @@ Cases: block-braked wheel roughness at 100 km/h, 25 kN (seed Fig. 9a); corrugate
 (CNOSSOS average-network rail spectrum + 50 mm corrugation at 25 dB re 1 um, ours) at
 140 km/h, 25 kN (Fig. 9b); the dipped joint of Eq. 16 at 25 and 50 kN, 50 and 100 km/h.
 
-Run ``python -m validation.fig9_interaction [out.png]``.
+The results are stored under ``validation/reference/fig9_interaction/`` through the data
+layer (:func:`validation.store.write`: one table ``case<i>.csv`` per case, full precision,
+with a sidecar of label, parameters, statistics, provenance, checksum and the hash of
+:data:`SOURCES`, so :func:`status` tells results made before the interaction model
+changed). The report draws them (:func:`reports.figures.plot_fig9`).
+
+Run ``python -m validation.fig9_interaction`` to recompute and store.
 """
 
 from __future__ import annotations
 
-__all__ = ["CASES", "compute", "compute_case", "plot"]
+import re
+import time
+from pathlib import Path
+
+from . import store as _store
+
+__all__ = [
+    "CASES",
+    "DIRECTORY",
+    "SOURCES",
+    "COMMAND",
+    "compute",
+    "compute_case",
+    "store",
+    "load",
+    "status",
+]
+
+#: Where the stored results live.
+DIRECTORY = _store.REFERENCE_DIR / "fig9_interaction"
+#: Sources the results depend on (a change makes them "outdated"): this module and every
+#: filter (the interaction model uses the mattress, Hertz, bands and roughness modules).
+SOURCES = ("validation/fig9_interaction.py", "filters/**/*.py")
+#: The command that regenerates them.
+COMMAND = "python -m validation.fig9_interaction"
+#: Stored curves: result key -> column name.
+_CURVES = {
+    "frequency": "frequency_Hz",
+    "quasi_static": "quasi_static_dB",
+    "force": "force_dB",
+    "rail": "rail_dB",
+    "wheel": "wheel_dB",
+}
 
 #: (label, case name, speed [m/s], load [N])
 CASES: tuple[tuple[str, str, float, float], ...] = (
@@ -117,40 +155,76 @@ def compute(
     }
 
 
-def plot(results: dict[str, dict], path=None):
-    """Plot each case's estimates against the quasi-static filter (seed Fig. 9 style)."""
-    import matplotlib
+def store(
+    results: dict[str, dict], *, wall_time_s: float, directory: Path = DIRECTORY
+) -> list[Path]:
+    """Store :func:`compute` results, one table ``case<i>.csv`` per case in the order
+    given, with its sidecar (:func:`validation.store.write`); returns the CSV paths.
+    Tables of an earlier, longer run beyond these are removed."""
+    directory = Path(directory)
+    written = []
+    for i, (label, d) in enumerate(results.items()):
+        case = next((c for c in CASES if c[0] == label), None)
+        written.append(
+            _store.write(
+                f"case{i}",
+                {col: d[key] for key, col in _CURVES.items()},
+                description=f"Fig. 9 analogue: {label}",
+                parameters={
+                    "label": label,
+                    "case": case[1] if case else None,
+                    "speed_m_s": case[2] if case else None,
+                    "load_N": case[3] if case else None,
+                    "compute_defaults": "validation.fig9_interaction.compute()",
+                },
+                statistics={k: float(v) for k, v in d.items() if k not in _CURVES},
+                wall_time_s=wall_time_s / max(len(results), 1),
+                directory=directory,
+                sources=SOURCES,
+            )
+        )
+    for old in _stems(directory)[len(results) :]:
+        for suffix in (".csv", ".json"):
+            (directory / f"{old}{suffix}").unlink(missing_ok=True)
+    return written
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
 
-    n = len(results)
-    cols = 2
-    rows = (n + 1) // 2
-    fig, axes = plt.subplots(rows, cols, figsize=(11, 3.6 * rows), squeeze=False)
-    for ax, (label, d) in zip(axes.ravel(), results.items(), strict=False):
-        f = d["frequency"]
-        ax.semilogx(f, d["force"], "k-", label="force")
-        ax.semilogx(f, d["rail"], "k--", label="rail vibration")
-        ax.semilogx(f, d["wheel"], "k:", label="wheel vibration")
-        ax.semilogx(f, d["quasi_static"], "k-.", label="quasi-static filter")
-        ax.set(title=label, xlabel="frequency [Hz]", ylabel="contact filter [dB]")
-        ax.grid(True, which="both", alpha=0.3)
-    for ax in axes.ravel()[n:]:
-        ax.set_visible(False)
-    axes[0, 0].legend(fontsize=8)
-    fig.tight_layout()
-    if path is not None:
-        fig.savefig(path, dpi=120)
-    return fig
+def _stems(directory: Path) -> list[str]:
+    """``case<i>`` stems stored in ``directory``, in order of i."""
+    found = [p.stem for p in Path(directory).glob("case*.json") if re.fullmatch(r"case\d+", p.stem)]
+    return sorted(found, key=lambda stem: int(stem[4:]))
+
+
+def load(directory: Path = DIRECTORY) -> dict[str, dict]:
+    """Read results stored by :func:`store` back in the form :func:`compute` returns."""
+    stems = _stems(directory)
+    if not stems:
+        raise _store.ReferenceDataError(f"no Fig. 9 analogue results in {directory}: run {COMMAND}")
+    out = {}
+    for stem in stems:
+        cols, meta = _store.read(stem, directory=Path(directory), hint=COMMAND)
+        out[meta["parameters"]["label"]] = {
+            **{key: cols[col] for key, col in _CURVES.items()},
+            **meta.get("statistics", {}),
+        }
+    return out
+
+
+def status(directory: Path = DIRECTORY) -> str:
+    """``"ok"``, ``"missing"``, ``"stale"`` (a file does not match its checksum) or
+    ``"outdated"`` (:data:`SOURCES` changed since the results were stored)."""
+    found = {_store.status(stem, directory=directory) for stem in _stems(directory)}
+    for state in ("missing", "stale", "outdated"):
+        if state in found or (state == "missing" and not found):
+            return state
+    return "ok"
 
 
 if __name__ == "__main__":
-    import sys
-
+    t0 = time.perf_counter()
     res = compute()
-    out = sys.argv[1] if len(sys.argv) > 1 else "fig9_interaction.png"
-    plot(res, out)
+    for path in store(res, wall_time_s=time.perf_counter() - t0):
+        print(f"wrote {path}")
     for label, d in res.items():
         print(
             f"\n{label}: loss of contact (a) {100 * d['loss_of_contact_a']:.2f} %, "
@@ -163,4 +237,4 @@ if __name__ == "__main__":
                 f"  {f:7.0f}  {d['quasi_static'][i]:10.1f}  {d['force'][i]:6.1f} "
                 f"{d['rail'][i]:6.1f} {d['wheel'][i]:6.1f}"
             )
-    print(f"\nwrote {out}")
+    print("\nthe figure is drawn by 'contact-filters report' (section: Fig. 9 analogue)")

@@ -7,10 +7,12 @@ band) its curvature ratio CR = 1/(A k^2 R) is estimated from the band amplitude
 A = sqrt(2) x band rms. The stability map (:mod:`validation.stability`) gives each
 model's measured band error at the nearest stored (CR, f_ND) cell, taking the
 smaller stored CR when between two (the conservative side: errors grow as CR falls).
-The recommended model is the cheapest, in the order of :data:`COST_ORDER`, whose error
-in every significant band is within the tolerance; if none of the mapped fast models
-meets it, the Boussinesq solver is recommended (its agreement with the FE reference is
-checked in ``pytest validation/``), and the FE model for scenes beyond the map.
+The recommended model is the cheapest (registry cost per position,
+:func:`filters.models.cheapest_first`) whose error in every significant band is within
+the tolerance; if none of the mapped fast models meets it, the cheapest reference model
+is recommended (the Boussinesq solver: its agreement with the FE reference is checked in
+``pytest validation/``), and the dearest reference model (the finite elements) for
+scenes beyond the map.
 """
 
 from __future__ import annotations
@@ -22,14 +24,12 @@ import numpy as np
 
 from filters import _validate as v
 from filters import bands
+from filters.models import cheapest_first, info, names
 from filters.scene import Scene
 
 from . import stability, store
 
-__all__ = ["COST_ORDER", "Recommendation", "recommend", "roughness_regime"]
-
-#: Models from cheapest to dearest (measured per position: validation/speed_accuracy.py).
-COST_ORDER = ("window", "remington", "mattress", "dprs", "boussinesq", "fem")
+__all__ = ["Recommendation", "recommend", "roughness_regime"]
 
 
 @dataclass(frozen=True)
@@ -114,12 +114,11 @@ def recommend(
                 e = np.inf
             worst = max(worst, float(e))
         errors[model] = worst
-    for model in COST_ORDER:
+    order = cheapest_first(names())
+    for model in order:
         if model in errors and errors[model] <= tol:
             cheaper = ", ".join(
-                f"{mm} {errors[mm]:.2g} dB"
-                for mm in COST_ORDER
-                if mm in errors and mm != model and COST_ORDER.index(mm) < COST_ORDER.index(model)
+                f"{mm} {errors[mm]:.2g} dB" for mm in order[: order.index(model)] if mm in errors
             )
             reason = (
                 f"{model}: its largest mapped band error over the significant bands "
@@ -132,17 +131,19 @@ def recommend(
                 )
             )
             return Recommendation(model, reason, errors, centres, crs)
+    references = cheapest_first(names(reference=True))
     if crs.min() < map_crs.min():
-        model = "fem"
+        model = references[-1]
         reason = (
             f"the roughness reaches CR {crs.min():.2g}, below the map's smallest "
-            f"{map_crs.min():g}: outside the mapped range, use the finite-element model"
+            f"{map_crs.min():g}: outside the mapped range, use model {model!r} "
+            f"({info(model).title})"
         )
     else:
-        model = "boussinesq"
+        model = references[0]
         reason = (
             "no mapped fast model meets the tolerance ("
             + ", ".join(f"{mm} {e:.2g} dB" for mm, e in errors.items())
-            + "): use the Boussinesq solver"
+            + f"): use model {model!r} ({info(model).title})"
         )
     return Recommendation(model, reason, errors, centres, crs)

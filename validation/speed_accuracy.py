@@ -18,12 +18,17 @@ position [s]. Settings:
   0.1 ... 1.25), with the wall time per position the generation recorded (two
   generations sharing the two cores).
 
+By default every registered model with settings here runs live when its registry cost
+per position is at most :data:`LIVE_COST_S`, and the dearer ones (the finite elements)
+give their stored rows.
+
 The reference is the first stored that covers every band (``complete=True``: the
 Boussinesq solver at its fine level, itself checked against the finite elements where they
 are stored, ``validation/test_reference.py``).
 
 ``run()`` returns the table and ``store_results()`` writes it to
-``validation/reference/speed_accuracy.csv`` (with provenance); ``plot()`` draws the chart.
+``validation/reference/speed_accuracy.csv`` (with provenance); the report draws the chart
+(:func:`reports.figures.plot_speed_accuracy`).
 """
 
 from __future__ import annotations
@@ -36,11 +41,11 @@ from pathlib import Path
 import numpy as np
 
 from filters import analysis, bands, roughness
-from filters.models import get_model
+from filters.models import get_model, info, names
 
 from . import cases, compare, store
 
-__all__ = ["SETTINGS", "run", "store_results", "plot", "STEM"]
+__all__ = ["SETTINGS", "LIVE_COST_S", "run", "store_results", "load", "STEM"]
 
 STEM = "speed_accuracy"
 #: Stored numeric columns, in order.
@@ -59,10 +64,10 @@ SETTINGS: dict[str, list[tuple[str, int, dict]]] = {
     "mattress": [(f"{n} samples/2a", n, {}) for n in (20, 40, 80, 160, 320)],
     "remington": [(f"{n} samples/2a", n, {}) for n in (20, 40, 80, 160)],
     "boussinesq": [(f"resolution {r:g}", 160, {"resolution": r}) for r in (4.0, 8.0, 16.0, 32.0)],
-    "fem": [
-        (f"resolution {r:g}", 160, {"resolution": r, "progress": False}) for r in (3.0, 5.0, 8.0)
-    ],
+    "fem": [(f"resolution {r:g}", 160, {"resolution": r}) for r in (3.0, 5.0, 8.0)],
 }
+#: Largest registry cost per wheel position [s] of a model run live by default.
+LIVE_COST_S = 1.0
 
 
 #: f_ND samples: one log-equal step per band edge set (bands 0.1 ... 5), 3 per band.
@@ -75,6 +80,7 @@ def _hertz_load_error(model: str, n: int, options: dict) -> float:
     dx = 2 * s.semi_length / n
     m = math.ceil(8 * s.semi_length / dx)
     x = np.arange(-m, m + 1) * dx
+    options = cases.run_options(model, options)
     f = get_model(model).blocked_force(s, x, np.zeros_like(x), positions=[0.0], **options)
     return float(f[0] / s.load - 1)
 
@@ -82,6 +88,7 @@ def _hertz_load_error(model: str, n: int, options: dict) -> float:
 def _filter_effect(model: str, n: int, options: dict) -> tuple[np.ndarray, float, int]:
     s = cases.S40
     mod = get_model(model)
+    options = cases.run_options(model, options)
     f = _f_nd()
     h = np.empty_like(f)
     t = 0.0
@@ -115,7 +122,7 @@ def _stored_rows(model: str, lref: np.ndarray, centres: np.ndarray, directory: P
         if cases.CASES["fig6_cr10"].partial_level(model, level):
             continue  # a level run only in a few bands (FE finer): no row of its own
         cols, meta = cases.load("fig6_cr10", model, level, directory=directory)
-        c, lv = compare._fig6_levels(cols)
+        c, lv = compare.fig6_levels(cols)
         keep = np.isin(np.round(centres, 9), np.round(c, 9))
         err = lv - lref[keep]
         try:
@@ -136,14 +143,22 @@ def _stored_rows(model: str, lref: np.ndarray, centres: np.ndarray, directory: P
     return sorted(rows, key=lambda row: row[-1])  # cheapest first, as the live settings
 
 
+def _live(model: str) -> bool:
+    return info(model).cost <= LIVE_COST_S
+
+
 def run(
-    models=("window", "mattress", "remington", "boussinesq"),
+    models=None,
     *,
-    stored=("fem",),
+    stored=None,
     directory: Path = store.REFERENCE_DIR,
     progress: bool = True,
 ) -> dict[str, np.ndarray]:
     """Compute the speed-accuracy table for ``models`` (see the module docstring).
+
+    ``models`` (run live) default to the registered models of :data:`SETTINGS` whose
+    cost is at most :data:`LIVE_COST_S`; ``stored`` (rows from their stored levels) to
+    the dearer registered ones.
 
     Returns
     -------
@@ -153,6 +168,10 @@ def run(
         ``seconds_per_position``; plus ``labels`` (list of "model: setting") and
         ``reference`` ("model/level").
     """
+    if models is None:
+        models = tuple(m for m in names() if m in SETTINGS and _live(m))
+    if stored is None:
+        stored = tuple(m for m in names() if not _live(m))
     ref = compare.reference_for("fig6_cr10", directory=directory, complete=True)
     rcols, _ = cases.load("fig6_cr10", *ref, directory=directory)
     centres = bands.band_centres(0.1, 5.0)
@@ -238,30 +257,6 @@ def load(*, directory: Path = store.REFERENCE_DIR) -> dict:
     return res
 
 
-def plot(path: Path, res: dict) -> Path:
-    """Time per position against max band error, one line per model (log-log)."""
-    from reports.figures import _pyplot, _save
-
-    plt = _pyplot()
-    fig, ax = plt.subplots()
-    for mi, model in enumerate(res["models"]):
-        sel = res["model_index"] == mi
-        ax.loglog(
-            res["seconds_per_position"][sel],
-            np.maximum(res["max_error_dB"][sel], 1e-3),
-            "-o",
-            ms=4,
-            label=model,
-        )
-    ax.axhline(1.0, color="grey", ls=":", lw=0.8)
-    ax.axhline(3.0, color="grey", ls="--", lw=0.8)
-    ax.set_xlabel("wall time per wheel position [s]")
-    ax.set_ylabel("max one-third-octave band error [dB]")
-    ax.set_title(f"Speed against accuracy (cosine CR 10, reference {res['reference']})")
-    ax.legend(fontsize=8)
-    return _save(fig, path)
-
-
 if __name__ == "__main__":
     t0 = time.perf_counter()
     res = run()
@@ -275,4 +270,4 @@ if __name__ == "__main__":
         strict=True,
     ):
         print(f"{lab:32s} max {e:7.3f} dB  rms {r:7.3f} dB  Hertz {h:+8.4f} %  {t:.2e} s/pos")
-    print(plot(Path(sys.argv[1] if len(sys.argv) > 1 else "out/speed_accuracy.png"), res))
+    print("the chart is drawn by 'contact-filters report' (section: Speed against accuracy)")

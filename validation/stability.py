@@ -18,8 +18,9 @@ and two regime flags taken from the reference solution with the wheel on the tro
 ``trough_lost`` (no pressure at the trough centre: the wheel bears on the flanks) and
 ``patches`` (number of separate contact patches along the centre line).
 
-``run()`` returns the map; ``store_results()`` writes ``stability_map.csv``;
-``plot()`` draws it.
+The models are the registry's fast models and the reference is its cheapest reference
+model (:mod:`filters.models`). ``run()`` returns the map; ``store_results()`` writes
+``stability_map.csv``; the report draws it (:func:`reports.figures.plot_stability_map`).
 """
 
 from __future__ import annotations
@@ -32,6 +33,7 @@ import numpy as np
 
 from filters import analysis, bands, boussinesq, roughness
 from filters.errors import ContactFilterError
+from filters.models import cheapest_first, names
 
 from . import cases, store
 
@@ -42,17 +44,19 @@ __all__ = [
     "run",
     "store_results",
     "load",
-    "plot",
     "STEM",
     "trough_regime",
 ]
 
 STEM = "stability_map"
 CURVATURE_RATIOS = (30.0, 10.0, 3.0, 1.0, 0.3, 0.1)
-MODELS = ("window", "mattress", "remington")
+#: The mapped models: the registry's fast models.
+MODELS: tuple[str, ...] = names(fast=True)
 #: status codes stored in the CSV
 STATUS = {0: "ok", 1: "1dB", 2: "3dB", 3: "error", 4: "noref"}
-REFERENCE = "boussinesq"
+#: The reference: the cheapest reference model of the registry (the Boussinesq solver),
+#: with the options below.
+REFERENCE: str = cheapest_first(names(reference=True))[0]
 REFERENCE_OPTIONS = {"resolution": 16.0}
 
 
@@ -220,46 +224,8 @@ def load(*, directory: Path = store.REFERENCE_DIR) -> dict:
     }
 
 
-def plot(path: Path, res: dict) -> Path:
-    """One panel per model: status over (f_ND band, CR), regime flags overlaid."""
-    from matplotlib.colors import ListedColormap
-
-    from reports.figures import _pyplot, _save
-
-    plt = _pyplot()
-    models = res["models"]
-    crs = np.unique(res["cr"])[::-1]
-    fs = np.unique(res["f_nd"])
-    fig, axes = plt.subplots(1, len(models), figsize=(4.2 * len(models), 3.6), sharey=True)
-    cmap = ListedColormap(["#4daf4a", "#ffd92f", "#e41a1c", "#6a3d9a", "#bdbdbd"])
-    for j, (ax, m) in enumerate(zip(np.atleast_1d(axes), models, strict=True)):
-        grid = np.full((crs.size, fs.size), 4)
-        for k in range(res["cr"].size):
-            a = int(np.flatnonzero(crs == res["cr"][k])[0])
-            b = int(np.flatnonzero(fs == res["f_nd"][k])[0])
-            grid[a, b] = res["status"][k, j]
-        ax.imshow(grid, cmap=cmap, vmin=-0.5, vmax=4.5, aspect="auto", origin="upper")
-        for k in range(res["cr"].size):
-            a = int(np.flatnonzero(crs == res["cr"][k])[0])
-            b = int(np.flatnonzero(fs == res["f_nd"][k])[0])
-            mark = ("x" if res["trough_lost"][k] else "") + ("2" if res["patches"][k] > 1 else "")
-            if mark:
-                ax.text(b, a, mark, ha="center", va="center", fontsize=6)
-        ax.set_xticks(range(fs.size), [f"{v:.2g}" for v in fs], rotation=90, fontsize=6)
-        ax.set_yticks(range(crs.size), [f"{v:g}" for v in crs])
-        ax.set_xlabel("f_ND band")
-        ax.set_title(m)
-    np.atleast_1d(axes)[0].set_ylabel("curvature ratio")
-    fig.suptitle(
-        "Stability map: green <= 1 dB, yellow <= 3 dB, red > 3 dB, purple: model "
-        "error, grey: no reference; x trough lost, 2 several patches",
-        fontsize=8,
-    )
-    return _save(fig, path)
-
-
 if __name__ == "__main__":
     t0 = time.perf_counter()
     res = run()
     print(store_results(res, wall_time_s=time.perf_counter() - t0))
-    print(plot(Path(sys.argv[1] if len(sys.argv) > 1 else "out/stability_map.png"), res))
+    print("the map is drawn by 'contact-filters report' (section: Stability map)")

@@ -21,10 +21,14 @@ import numpy as np
 import pytest
 
 from filters import bands
+from filters.models import names
 from validation import cases, compare, store
-from validation.compare import _dipped_levels, _fig6_levels
+from validation.compare import dipped_levels, fig6_levels
 
-REFERENCE_MODELS = ("fem", "boussinesq")
+REFERENCE_MODELS = names(reference=True)
+#: The first reference (the finite elements) and the second that stands in for it where
+#: the first is not affordable (the Boussinesq solver), (model, level) each.
+FIRST, SECOND = compare.REFERENCES[:2]
 
 
 def _fig6_partner_levels(case, model, refdir, others=("finer", "coarse"), fine=None):
@@ -35,7 +39,7 @@ def _fig6_partner_levels(case, model, refdir, others=("finer", "coarse"), fine=N
     Returns (centres, fine levels, partner levels (NaN: none), partner level names)."""
     if fine is None:
         fine, _ = cases.load(case, model, "fine", directory=refdir)
-    c, lf = _fig6_levels(fine)
+    c, lf = fig6_levels(fine)
     lo, hi = bands.band_edges(c)
     ff = np.asarray(fine["f_nd"], dtype=float)
     lp = np.full_like(lf, np.nan)
@@ -53,7 +57,7 @@ def _fig6_partner_levels(case, model, refdir, others=("finer", "coarse"), fine=N
         )
         sel = has & np.isnan(lp)
         if sel.any():
-            lp[sel] = _fig6_levels(cols, c[sel])[1]
+            lp[sel] = fig6_levels(cols, c[sel])[1]
             used[sel] = other
     return c, lf, lp, used
 
@@ -67,9 +71,7 @@ def _fig6_within(case, model, c, level, other):
     """Per band: |level - other| within :func:`_fig6_tol`, or a band declared
     FE-unconverged (checked by its own expected failure) when FE is involved."""
     ok = np.abs(level - other) <= _fig6_tol(level)
-    if model == "fem":
-        ok |= compare.unconverged_fem_bands(case, c)
-    return ok
+    return ok | compare.unconverged_bands(case, c, model)
 
 
 def test_every_case_has_a_reference(refdir):
@@ -133,20 +135,18 @@ def test_reference_converged(model, case, other, refdir):
         ok = _fig6_within(case, model, c, lf, lp)
         assert np.all(ok), (np.round(c, 2), np.round(lf - lp, 3), used)
     else:
-        from filters.scene import Scene
-
         dq = np.max(np.abs(fine["q_m"] - coarse["q_m"]))
         assert dq <= 3e-6, dq
         if not compare.covers(case, model):
             return
-        scene = Scene(wheel_radius=0.46, load=float(case.split("_")[1][:-2]) * 1e3)
-        _, lf = _dipped_levels(fine, scene)
-        _, lc = _dipped_levels(coarse, scene)
+        scene = cases.CASES[case].scene
+        _, lf = dipped_levels(fine, scene)
+        _, lc = dipped_levels(coarse, scene)
         assert np.nanmax(np.abs(lf - lc)) <= 0.5, np.round(lf - lc, 3)
 
 
 def _cross_cases():
-    return [c for c in cases.CASES if compare.available(c, "fem", "fine") and c != "hertz_smooth"]
+    return [c for c in cases.CASES if compare.available(c, *FIRST) and c != "hertz_smooth"]
 
 
 @pytest.mark.parametrize("case", _cross_cases())
@@ -156,28 +156,28 @@ def test_boussinesq_agrees_with_the_finite_elements(case, refdir):
     within 0.2 % (the FE issue asks 0.5 % where the slopes are small), band levels within
     0.3 dB (0.5 dB in dip bands; against the finest FE level stored in the band),
     dipped-joint q within 3 um."""
-    fe, _ = cases.load(case, "fem", "fine", directory=refdir)
-    bq, _ = cases.load(case, "boussinesq", "fine", directory=refdir)
+    fe, _ = cases.load(case, *FIRST, directory=refdir)
+    bq, _ = cases.load(case, *SECOND, directory=refdir)
     if case.startswith("fig5"):
         for col in ("F_crest_N", "F_trough_N"):
             rel = np.abs(bq[col] / fe[col] - 1)
             assert np.all(rel < 2e-3), (col, np.round(rel, 5))
     elif case.startswith("fig6"):
         # per band the finest FE level stored there (the finer level covers two bands)
-        c, lb, lf, used = _fig6_partner_levels(case, "fem", refdir, ("finer", "fine"), fine=bq)
+        c, lb, lf, used = _fig6_partner_levels(case, FIRST[0], refdir, ("finer", "fine"), fine=bq)
         held = ~np.isnan(lf)
-        assert held.sum() == _fig6_levels(fe)[0].size  # every band the FE holds
+        assert held.sum() == fig6_levels(fe)[0].size  # every band the FE holds
         c, lb, lf, used = c[held], lb[held], lf[held], used[held]
         ok = np.abs(lf - lb) <= _fig6_tol(lf)
         # a band where the FE fine level is declared unconverged is only excused there
-        ok |= compare.unconverged_fem_bands(case, c) & (used == "fine")
+        ok |= compare.unconverged_bands(case, c, FIRST[0]) & (used == "fine")
         assert np.all(ok), (np.round(c, 2), np.round(lb - lf, 3), used)
     else:
         d = compare.dipped_point_comparison(
-            int(case.split("_")[1][:-2]),
-            "boussinesq",
+            cases.CASES[case].scene.load / 1e3,
+            SECOND[0],
             directory=refdir,
-            reference=("fem", "fine"),
+            reference=FIRST,
         )
         assert d["max_error_m"] <= 3e-6, np.round(1e6 * d["error_m"], 3)
 
@@ -185,26 +185,29 @@ def test_boussinesq_agrees_with_the_finite_elements(case, refdir):
 def _unconverged():
     return [
         pytest.param(
+            model,
             case,
             band,
             marks=pytest.mark.xfail(
                 strict=True,
                 reason=(
-                    f"FE fine differs from its finest partner level by {d} dB in the "
+                    f"{model} fine differs from its finest partner level by {d} dB in the "
                     f"{band} band (measured)"
                 ),
             ),
         )
-        for case, bad in cases.FEM_UNCONVERGED_BANDS.items()
+        for model, by_case in cases.UNCONVERGED_BANDS.items()
+        for case, bad in by_case.items()
         for band, d in bad.items()
     ]
 
 
-@pytest.mark.parametrize(("case", "band"), _unconverged())
-def test_fem_converged_in_its_hardest_bands(case, band, refdir):
-    """The FE reference shall also be converged (0.3 dB, 0.5 dB in dip bands, against the
-    finest other level stored in the band) in the bands declared unconverged; a strict
-    expected failure carrying the measured figure until a converged FE run is stored."""
-    c, lf, lp, used = _fig6_partner_levels(case, "fem", refdir)
+@pytest.mark.parametrize(("model", "case", "band"), _unconverged())
+def test_fem_converged_in_its_hardest_bands(model, case, band, refdir):
+    """A reference model (the FE) shall also be converged (0.3 dB, 0.5 dB in dip bands,
+    against the finest other level stored in the band) in the bands declared unconverged;
+    a strict expected failure carrying the measured figure until a converged run is
+    stored."""
+    c, lf, lp, used = _fig6_partner_levels(case, model, refdir)
     i = int(np.argmin(np.abs(c - band)))
     assert abs(lf[i] - lp[i]) <= _fig6_tol(lf[i]), (c[i], used[i], lf[i] - lp[i])

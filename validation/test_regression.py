@@ -11,9 +11,10 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
+from filters.models import names
 from validation import cases, compare
 
-FAST = ("mattress", "window", "remington")
+FAST = names(fast=True)
 CASE_NAMES = sorted(cases.CASES)
 
 

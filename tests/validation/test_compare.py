@@ -56,9 +56,9 @@ def test_fig6_against_a_partial_reference_uses_its_bands(partial_ref):
     assert compare.reference_for("fig6_cr10", directory=partial_ref) == ("fem", "fine")
     m = compare.fig6_comparison("10", "mattress", directory=partial_ref)
     allc = bands.band_centres(0.1, 1.25)
-    expected = allc[~compare.unconverged_fem_bands("fig6_cr10", allc)]
+    expected = allc[~compare.unconverged_bands("fig6_cr10", allc, "fem")]
     assert m.reference == "fem/fine"
-    assert expected.size == 12 - len(cases.FEM_UNCONVERGED_BANDS["fig6_cr10"])
+    assert expected.size == 12 - len(cases.UNCONVERGED_BANDS["fem"]["fig6_cr10"])
     assert_allclose(m.centres, expected)
     assert_allclose(m.error_dB, 0.0, atol=1e-12)
     w = compare.fig6_comparison("10", "window", directory=partial_ref)

@@ -4,11 +4,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from numpy.testing import assert_allclose
+from numpy.testing import assert_allclose, assert_array_equal, assert_equal
 
 from filters import Scene, random_field
 from filters.roughness import load_spectrum
 from validation import fig2_random as fig2
+from validation import store
 
 SMALL = dict(realisations=2, lines=5, length=0.25, f_lo=400.0, f_hi=5000.0, seed=4)
 
@@ -61,15 +62,30 @@ def test_two_and_three_d_agree_at_long_wavelength(small):
 
 
 def test_store_and_load_round_trip(small, tmp_path):
-    """Stored results shall read back to the table's 4 decimals, with a provenance header."""
+    """Stored results shall read back bit for bit, each file with a sidecar carrying the
+    parameters, the provenance and a checksum that validation.store verifies."""
     paths = fig2.store(small, tmp_path)
     assert {p.name for p in paths} == {"mattress.csv", "dprs.csv", "window.csv", "summary.csv"}
     back = fig2.load(tmp_path, models=("mattress", "dprs", "window"))
-    assert_allclose(back.frequency, small.frequency, rtol=1e-5)
+    assert_array_equal(back.frequency, small.frequency)
     for m in ("mattress", "dprs", "window"):
-        assert_allclose(back.effect[m], small.effect[m], atol=1e-4)
-    assert back.parameters["load_N"] == "50000.0"
-    assert "git_revision" in back.parameters
+        assert_array_equal(back.effect[m], small.effect[m], err_msg=m)
+    assert back.parameters["load_N"] == 50000.0
+    assert "git_revision" in back.provenance
+    assert store.check(directory=tmp_path) == []
+    cols, div = fig2.load_summary(tmp_path)
+    assert_array_equal(cols["mattress_minus_dprs_dB"], small.mean("mattress") - small.mean("dprs"))
+    assert_equal(div, fig2.divergence(small))
+    rows = [dict(alpha=0.5, lines=7.0, spacing_m=3e-3, **div)]
+    fig2.store_sensitivity(rows, tmp_path)
+    assert fig2.load_sensitivity(tmp_path)["max_dB"][0] == div["max_dB"]
+
+
+def test_stored_files_are_sound():
+    """Every stored Fig. 2 file shall match its sidecar's checksum and columns."""
+    assert store.check(directory=fig2.REFERENCE_DIR) == []
+    names = {p.stem for p in fig2.REFERENCE_DIR.glob("*.json")}
+    assert names == {*fig2.MODELS, "summary", "sensitivity", "fem_bands"}
 
 
 def test_stored_reference_shows_the_documented_divergence():
