@@ -1,16 +1,34 @@
-"""Matplotlib figures drawn from the CSV files the project writes.
+"""Matplotlib figures: every chart of the project, drawn from stored data.
 
-Figures are drawn from the data files (not from in-memory results) so that a chart cannot
-drift from the numbers stored beside it. A fixed style makes them reproducible.
+The report's charts take the numbers validation reads from the stored files
+(:mod:`validation.compare`, :mod:`validation.fig2_random`, ...), and the command line's
+charts the CSV files it writes, so that a chart cannot drift from the numbers stored
+beside it. Nothing here computes or stores data. A fixed style makes them reproducible;
+each file is written atomically (:func:`filters._io.write_atomic`).
 """
 
 from __future__ import annotations
 
+import io
 from pathlib import Path
 
 import numpy as np
 
-__all__ = ["read_csv", "plot_load_vs_amplitude", "plot_band_curves", "plot_filter_effect"]
+from filters._io import write_atomic
+
+__all__ = [
+    "read_csv",
+    "plot_load_vs_amplitude",
+    "plot_band_curves",
+    "plot_filter_effect",
+    "plot_fig5",
+    "plot_fig6",
+    "plot_fig8",
+    "plot_fig2",
+    "plot_fig9",
+    "plot_speed_accuracy",
+    "plot_stability_map",
+]
 
 STYLE = {
     "figure.figsize": (7.0, 4.5),
@@ -25,12 +43,11 @@ STYLE = {
 
 
 def read_csv(path: Path) -> dict[str, np.ndarray]:
-    """Read a project CSV (``#`` comment lines, one header row) into name -> column."""
-    lines = [ln for ln in Path(path).read_text().splitlines() if ln and not ln.startswith("#")]
-    head = lines[0].split(",")
-    data = np.array([[float(t) for t in ln.split(",")] for ln in lines[1:]], dtype=float)
-    data = data.reshape(-1, len(head))
-    return {h: data[:, i] for i, h in enumerate(head)}
+    """Read a project CSV (``#`` comment lines, one header row) into name -> column
+    (:func:`validation.store.read_table`)."""
+    from validation.store import read_table
+
+    return read_table(path)
 
 
 def _pyplot():
@@ -45,14 +62,12 @@ def _pyplot():
 
 def _save(fig, path: Path) -> Path:
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.stem + ".tmp" + path.suffix)
-    fig.savefig(tmp, metadata={"Software": None})
-    tmp.replace(path)
+    buf = io.BytesIO()
+    fig.savefig(buf, format=path.suffix.lstrip(".") or "png", metadata={"Software": None})
     import matplotlib.pyplot as plt
 
     plt.close(fig)
-    return path
+    return write_atomic(path, buf.getvalue())
 
 
 def plot_load_vs_amplitude(path: Path, csv_path: Path) -> Path:
@@ -116,4 +131,206 @@ def plot_filter_effect(path: Path, runs, *, axis: str, title: str) -> Path:
     ax.set_ylabel("filter effect [dB]")
     ax.set_title(title)
     ax.legend(fontsize=8)
+    return _save(fig, path)
+
+
+# --- the report's charts -------------------------------------------------------------------
+def plot_fig5(path: Path, curves: dict) -> Path:
+    """Seed Fig. 5 analogue from :func:`validation.compare.fig5_curves`: blocked force on
+    crest and trough [kN] against amplitude [um], with the linearised Hertz force
+    without filtering and the load on a plane."""
+    plt = _pyplot()
+    fig, ax = plt.subplots()
+    for model, c in curves["models"].items():
+        amp = c["amplitude_m"] * 1e6
+        (ln,) = ax.plot(amp, c["F_crest_N"] / 1e3, "-^", ms=3, label=f"{model} crest")
+        ax.plot(
+            amp, c["F_trough_N"] / 1e3, "--v", ms=3, color=ln.get_color(), label=f"{model} trough"
+        )
+    if curves["models"]:
+        amp = curves["amplitude_m"] * 1e6
+        ax.plot(
+            amp,
+            curves["no_filter_crest_N"] / 1e3,
+            ":",
+            color="k",
+            label="no filter (linearised Hertz)",
+        )
+        ax.plot(amp, curves["no_filter_trough_N"] / 1e3, ":", color="k")
+        ax.axhline(curves["P0_N"] / 1e3, color="grey", lw=0.8, label="contact with plane")
+    ax.set_xlabel("cosine amplitude [um]")
+    ax.set_ylabel("contact force at delta0 = 40 um [kN]")
+    ax.set_title("Load versus amplitude, wavelength 3a (seed Fig. 5 analogue)")
+    ax.legend(fontsize=7, ncol=2)
+    return _save(fig, path)
+
+
+def plot_fig6(path: Path, curves: dict, tag: str) -> Path:
+    """Seed Fig. 6 analogue at one curvature ratio (tag "10", "1", "0p3") from
+    :func:`validation.compare.fig6_curves`: band filter effect [dB] against f_ND."""
+    plt = _pyplot()
+    fig, ax = plt.subplots()
+    for model, (c, lv) in curves.items():
+        ax.semilogx(c, lv, marker="o", ms=3, label=model)
+    ax.set_xlabel("f_ND = 2a/lambda")
+    ax.set_ylabel("filter effect [dB]")
+    ax.set_title(
+        f"Cosine filter effect, curvature ratio {tag.replace('p', '.')} (seed Fig. 6 analogue)"
+    )
+    ax.legend(fontsize=8)
+    return _save(fig, path)
+
+
+def plot_fig8(path: Path, curves: dict, load_kN: float) -> Path:
+    """Seed Fig. 8 analogue at one load from :func:`validation.compare.fig8_curves`: band
+    filter effect [dB] of the dipped joint with the CR 10 cosine reference, and beside
+    it q - r [um] across the cusp at the positions of a reference covering only the cusp."""
+    plt = _pyplot()
+    cusp = curves["cusp"]
+    fig, axes = plt.subplots(1, 2 if cusp else 1, figsize=(11 if cusp else 6.4, 4.8))
+    axes = np.atleast_1d(axes)
+    ax = axes[0]
+    for model, (c, lv) in curves["levels"].items():
+        ax.semilogx(c, lv, marker="o", ms=3, label=model)
+    if curves["cosine"] is not None:
+        ref, c, lv = curves["cosine"]
+        ax.semilogx(c, lv, ":", color="k", label=f"cosine CR 10 ({ref.split('/')[0]})")
+    ax.set_xlabel("f_ND = 2a/lambda (a on a flat rail)")
+    ax.set_ylabel("filter effect [dB]")
+    ax.set_title(f"Dipped joint filter effect, {load_kN:g} kN (seed Fig. 8 analogue)")
+    ax.legend(fontsize=8)
+    if cusp:
+        ax = axes[1]
+        a = cusp["semi_length_m"]
+        ref_model = cusp["reference"].split("/")[0]
+        for model, (x, d) in cusp["models"].items():
+            style = dict(ls="none", marker="o", color="k", ms=4) if model == ref_model else {}
+            ax.plot(x / a, 1e6 * d, **({"ls": "-"} | style), label=model)
+        ax.set_xlabel("wheel position x_c / a")
+        ax.set_ylabel("q - r [um]")
+        ax.set_title(f"across the cusp ({cusp['reference']} positions)")
+        ax.legend(fontsize=8)
+    return _save(fig, path)
+
+
+#: Fig. 2 colours and labels per model (others: matplotlib's cycle and the model name).
+_FIG2_STYLE = {
+    "mattress": ("C0", "2-D mattress (centre line)"),
+    "dprs": ("C3", "3-D DPRS (all lines)"),
+    "boussinesq": ("k", "Boussinesq (2-D map)"),
+    "window": ("C2", "rectangular window"),
+    "remington": ("C1", "Remington"),
+}
+
+
+def plot_fig2(path: Path, result) -> Path:
+    """Seed Fig. 2 analogue from :func:`validation.fig2_random.load`: filter effect [dB]
+    against frequency, per realisation (dotted) and mean of the 2-D mattress and the 3-D
+    DPRS, means of the other models."""
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(7.5, 4.8), dpi=120)
+    for name, eff in result.effect.items():
+        c, label = _FIG2_STYLE.get(name, (None, name))
+        if name in ("mattress", "dprs"):
+            for row in eff:
+                ax.semilogx(result.frequency, row, ":", color=c, lw=0.8, alpha=0.7)
+        ax.semilogx(
+            result.frequency,
+            eff.mean(axis=0),
+            "-",
+            color=c,
+            lw=2 if name in ("mattress", "dprs") else 1.2,
+            label=label,
+        )
+    ax.axvline(2500.0, color="0.6", lw=0.8, ls="--")
+    ax.text(
+        2600.0, ax.get_ylim()[0] + 1, "seed: 2-D/3-D\ndiverge ~2.5 kHz", fontsize=7, color="0.4"
+    )
+    ax.set_xlabel("frequency at 100 km/h [Hz]")
+    ax.set_ylabel("contact filter effect [dB]")
+    ax.set_title("R = 0.46 m, P = 50 kN, block-braked wheel roughness (synthetic)")
+    ax.grid(True, which="both", lw=0.3)
+    ax.legend(fontsize=8, loc="lower left")
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def plot_fig9(path: Path, results: dict[str, dict]) -> Path:
+    """Seed Fig. 9 analogue from :func:`validation.fig9_interaction.load`: each case's
+    dynamic contact-filter estimates (force, rail, wheel) [dB] against the quasi-static
+    filter effect, against frequency [Hz]."""
+    plt = _pyplot()
+    n = len(results)
+    rows = (n + 1) // 2
+    fig, axes = plt.subplots(rows, 2, figsize=(11, 3.6 * rows), squeeze=False)
+    for ax, (label, d) in zip(axes.ravel(), results.items(), strict=False):
+        f = d["frequency"]
+        ax.semilogx(f, d["force"], "k-", label="force")
+        ax.semilogx(f, d["rail"], "k--", label="rail vibration")
+        ax.semilogx(f, d["wheel"], "k:", label="wheel vibration")
+        ax.semilogx(f, d["quasi_static"], "k-.", label="quasi-static filter")
+        ax.set(title=label, xlabel="frequency [Hz]", ylabel="contact filter [dB]")
+        ax.grid(True, which="both", alpha=0.3)
+    for ax in axes.ravel()[n:]:
+        ax.set_visible(False)
+    axes[0, 0].legend(fontsize=8)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def plot_speed_accuracy(path: Path, res: dict) -> Path:
+    """Speed against accuracy from :func:`validation.speed_accuracy.load`: time per
+    position [s] against max band error [dB], one line per model (log-log)."""
+    plt = _pyplot()
+    fig, ax = plt.subplots()
+    for mi, model in enumerate(res["models"]):
+        sel = res["model_index"] == mi
+        ax.loglog(
+            res["seconds_per_position"][sel],
+            np.maximum(res["max_error_dB"][sel], 1e-3),
+            "-o",
+            ms=4,
+            label=model,
+        )
+    ax.axhline(1.0, color="grey", ls=":", lw=0.8)
+    ax.axhline(3.0, color="grey", ls="--", lw=0.8)
+    ax.set_xlabel("wall time per wheel position [s]")
+    ax.set_ylabel("max one-third-octave band error [dB]")
+    ax.set_title(f"Speed against accuracy (cosine CR 10, reference {res['reference']})")
+    ax.legend(fontsize=8)
+    return _save(fig, path)
+
+
+def plot_stability_map(path: Path, res: dict) -> Path:
+    """Stability map from :func:`validation.stability.load`: one panel per model, status
+    over (f_ND band, curvature ratio), regime flags overlaid."""
+    from matplotlib.colors import ListedColormap
+
+    plt = _pyplot()
+    models = res["models"]
+    crs = np.unique(res["cr"])[::-1]
+    fs = np.unique(res["f_nd"])
+    row = [int(np.flatnonzero(crs == v)[0]) for v in res["cr"]]
+    col = [int(np.flatnonzero(fs == v)[0]) for v in res["f_nd"]]
+    fig, axes = plt.subplots(1, len(models), figsize=(4.2 * len(models), 3.6), sharey=True)
+    cmap = ListedColormap(["#4daf4a", "#ffd92f", "#e41a1c", "#6a3d9a", "#bdbdbd"])
+    for j, (ax, m) in enumerate(zip(np.atleast_1d(axes), models, strict=True)):
+        grid = np.full((crs.size, fs.size), 4)
+        for k in range(res["cr"].size):
+            grid[row[k], col[k]] = res["status"][k, j]
+        ax.imshow(grid, cmap=cmap, vmin=-0.5, vmax=4.5, aspect="auto", origin="upper")
+        for k in range(res["cr"].size):
+            mark = ("x" if res["trough_lost"][k] else "") + ("2" if res["patches"][k] > 1 else "")
+            if mark:
+                ax.text(col[k], row[k], mark, ha="center", va="center", fontsize=6)
+        ax.set_xticks(range(fs.size), [f"{v:.2g}" for v in fs], rotation=90, fontsize=6)
+        ax.set_yticks(range(crs.size), [f"{v:g}" for v in crs])
+        ax.set_xlabel("f_ND band")
+        ax.set_title(m)
+    np.atleast_1d(axes)[0].set_ylabel("curvature ratio")
+    fig.suptitle(
+        "Stability map: green <= 1 dB, yellow <= 3 dB, red > 3 dB, purple: model "
+        "error, grey: no reference; x trough lost, 2 several patches",
+        fontsize=8,
+    )
     return _save(fig, path)

@@ -1,17 +1,10 @@
 """pyvista renders for the report: fixed theme, fixed window size, named cameras, off screen.
 
-Two steps, kept apart so the default report build never runs a solver:
-
-:func:`generate_fields`
-    Small finite-element solves (:func:`fem.build_model` + :func:`fem.write_fields`) and
-    Boussinesq solves (:func:`filters.boussinesq.solve`) of the scenes of :data:`SCENES`,
-    written as small VTK files under ``validation/reference/fields/`` with a provenance
-    sidecar ``fields.json`` (scene, options, solver statistics, package versions, git
-    revision, date, wall time, SHA-256 of each file). Run by ``contact-filters report
-    --refresh`` when a field is missing or its specification changed.
-:func:`render_all`
-    Reads the stored fields (pyvista) and draws the PNG renders; a scene whose field is
-    missing is skipped and reported, never raised.
+:func:`render_all` reads the stored contact fields of the render scenes
+(:mod:`validation.fields`: small FE and Boussinesq solves, computed and stored there) and
+draws the PNG renders; a scene whose field is missing is skipped and reported, never
+raised. Nothing here solves or stores data (``python -m validation.fields`` or
+``contact-filters report --refresh`` regenerates the fields).
 
 Coordinates in the renders are in contact semi-lengths a of the scene (x - x_c) / a,
 y / a, z / a, so the camera positions below are fixed numbers. Symmetric FE models
@@ -21,39 +14,24 @@ stated factor.
 
 from __future__ import annotations
 
-import hashlib
-import json
-import math
-import os
+import io
 import sys
-import time
-from collections.abc import Callable
-from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from filters.scene import Scene
+from filters._io import write_atomic
+from validation import fields
 
 __all__ = [
-    "FIELDS_DIR",
-    "SIDECAR",
     "WINDOW_SIZE",
     "CAMERAS",
-    "SCENES",
     "RENDERS",
-    "FieldScene",
-    "field_status",
-    "generate_fields",
     "render_all",
     "offscreen_works",
     "BASELINE_DIR",
 ]
 
-#: Where the stored field files live.
-FIELDS_DIR = Path(__file__).resolve().parents[1] / "validation" / "reference" / "fields"
-#: Provenance sidecar of the field files.
-SIDECAR = "fields.json"
 #: Render window size [px] (fixed so the regression images are comparable).
 WINDOW_SIZE = (800, 520)
 #: Named camera positions (position, focal point, view up), in units of a.
@@ -68,394 +46,29 @@ VIEW_HALF = 3.0
 MAP_HALF = 2.0
 #: Depth shown below the surface [a].
 VIEW_DEPTH = 2.5
-#: FE options of the render fields (small solves, P2 at resolution 4: force within about
-#: 0.2 % of Hertz on the smooth rail, so the picture shows a converged solution).
-FE_OPTIONS = {"resolution": 4.0, "degree": 2, "block_size": 12.0}
-#: Boussinesq options of the render fields.
-BOUSSINESQ_OPTIONS = {"resolution": 16.0}
 
-
-@dataclass(frozen=True)
-class FieldScene:
-    """One rendered scene: wheel, roughness and position.
-
-    Attributes
-    ----------
-    name, title : str
-    scene : Scene
-    mode : {"approach", "load"}
-        Imposed approach delta0 (blocked force) or constant load P0.
-    position : float
-        Wheel-centre x_c [m].
-    profile : callable or None
-        ``profile(x) -> r`` [m]; None for a smooth rail.
-    """
-
-    name: str
-    title: str
-    scene: Scene
-    mode: str
-    position: float
-    profile: Callable[[np.ndarray], np.ndarray] | None
-    description: str
-    fe_options: dict = field(default_factory=dict)
-
-    def fe(self) -> dict:
-        """FE options of this scene: :data:`FE_OPTIONS` updated by ``fe_options``."""
-        return {**FE_OPTIONS, **self.fe_options}
-
-    def grid(self) -> tuple[np.ndarray, np.ndarray] | tuple[None, None]:
-        """Profile (x [m], r [m]) around the position, a/32 spacing, +-8 a; or Nones."""
-        if self.profile is None:
-            return None, None
-        a = self.scene.semi_length
-        dx = a / 32.0
-        n = int(math.ceil(8.0 * a / dx))
-        x = self.position + np.arange(-n, n + 1) * dx
-        return x, self.profile(x)
-
-    def spec(self) -> dict:
-        """JSON description (stored in the sidecar, and its fingerprint)."""
-        s = self.scene
-        return {
-            "name": self.name,
-            "description": self.description,
-            "mode": self.mode,
-            "position_m": self.position,
-            "scene": {
-                "wheel_radius_m": s.wheel_radius,
-                "rail_radius_m": s.rail_radius,
-                "youngs_modulus_Pa": s.youngs_modulus,
-                "poisson_ratio": s.poisson_ratio,
-                "load_N": s.load,
-                "approach_m": s.approach,
-                "semi_length_m": s.semi_length,
-            },
-            "fe_options": self.fe(),
-            "boussinesq_options": BOUSSINESQ_OPTIONS,
-        }
-
-
-def _scenes() -> dict[str, FieldScene]:
-    from filters import roughness
-
-    s40 = Scene(wheel_radius=0.46, approach=40e-6)
-    lam = 3.0 * s40.semi_length  # seed Fig. 5: wavelength 3a
-    # A = 20 um (seed Fig. 5 spans 0-50 um): CR = 1/(A k^2 R) = 0.45 < 1, so on the
-    # trough the wheel bridges it on two patches
-    amp = 20e-6
-
-    def cos(x):
-        return roughness.cosine(x, wavelength=lam, amplitude=amp)
-
-    def dip(x):
-        return roughness.dipped_joint(x)
-
-    out = [
-        FieldScene(
-            "smooth",
-            "Smooth rail, delta0 = 40 um",
-            s40,
-            "approach",
-            0.0,
-            None,
-            "smooth rail at the nominal approach 40 um (Hertz: 26.40 kN)",
-        ),
-        FieldScene(
-            "cosine_peak",
-            "Cosine 3a, A = 20 um, wheel on a peak",
-            s40,
-            "approach",
-            0.0,
-            cos,
-            "cosine wavelength 3a, amplitude 20 um, delta0 = 40 um, "
-            "wheel centred on a peak (seed Fig. 5 conditions)",
-            # on the crest the patch is wider across than the zone estimate
-            fe_options={"zone_margin": 1.4},
-        ),
-        FieldScene(
-            "cosine_trough",
-            "Cosine 3a, A = 20 um, wheel on a trough",
-            s40,
-            "approach",
-            lam / 2.0,
-            cos,
-            "cosine wavelength 3a, amplitude 20 um, "
-            "delta0 = 40 um, wheel centred on a trough (seed Fig. 5 conditions)",
-        ),
-        FieldScene(
-            "dipped",
-            "Dipped joint (Eq. 16), 50 kN, wheel at the cusp",
-            Scene(wheel_radius=0.46, load=50e3),
-            "load",
-            0.0,
-            dip,
-            "dipped joint h = 3 mm, l = 0.5 m (seed Eq. 16) at constant load 50 kN, "
-            "wheel centred on the cusp",
-            # the contact spreads over both flanks of the cusp: a wider zone
-            fe_options={"zone_margin": 1.5, "block_size": 24.0},
-        ),
-    ]
-    return {f.name: f for f in out}
-
-
-#: The rendered scenes.
-SCENES: dict[str, FieldScene] = _scenes()
-
-#: Render file name -> (caption, what it needs).
+#: Render file name -> caption.
 RENDERS: dict[str, str] = {
     **{
         f"fe_{n}.png": f"FE: {f.title}; deformed half block (cut at y = 0) coloured by "
         "contact pressure"
-        for n, f in SCENES.items()
+        for n, f in fields.SCENES.items()
     },
     **{
         f"pressure_{n}.png": f"{f.title}: contact pressure, FE (left) and Boussinesq (right)"
-        for n, f in SCENES.items()
+        for n, f in fields.SCENES.items()
     },
     "roughness_wheel.png": "Random block-braked wheel roughness on the rail with the wheel",
 }
 
 
-def _fingerprint(spec: dict) -> str:
-    return hashlib.sha256(json.dumps(spec, sort_keys=True).encode()).hexdigest()
+def _screenshot(pl, path: Path) -> None:
+    """Save the plotter's image to ``path`` atomically (PNG)."""
+    buf = io.BytesIO()
+    pl.screenshot(buf)
+    write_atomic(path, buf.getvalue())
 
 
-def _sha256(path: Path) -> str:
-    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
-
-
-def _read_sidecar(directory: Path) -> dict:
-    p = Path(directory) / SIDECAR
-    if not p.exists():
-        return {"fields": {}}
-    return json.loads(p.read_text())
-
-
-def _write_sidecar(directory: Path, meta: dict) -> None:
-    from filters._io import write_atomic
-
-    write_atomic(
-        Path(directory) / SIDECAR, (json.dumps(meta, indent=1, sort_keys=True) + "\n").encode()
-    )
-
-
-_ROOT = Path(__file__).resolve().parents[1]
-#: Source files each kind of field depends on (a change makes the field "outdated").
-SOURCES: dict[str, tuple[str, ...]] = {
-    "fe": ("fem/*.py", "meshes/*.py"),
-    "boussinesq": ("filters/boussinesq.py", "filters/_boussinesq_core.py"),
-}
-
-
-def hash_sources(patterns) -> str:
-    """SHA-256 over the repository files matching glob ``patterns`` (names and bytes)."""
-    h = hashlib.sha256()
-    for pattern in patterns:
-        for f in sorted(_ROOT.glob(pattern)):
-            h.update(f.relative_to(_ROOT).as_posix().encode())
-            h.update(f.read_bytes())
-    return h.hexdigest()
-
-
-def source_hash(kind: str) -> str:
-    """SHA-256 over the solver sources of a field kind (:data:`SOURCES`)."""
-    return hash_sources(SOURCES[kind])
-
-
-def field_status(directory: Path = FIELDS_DIR) -> dict[str, str]:
-    """Status of every field file.
-
-    Keys are ``"<scene>/fe"`` and ``"<scene>/boussinesq"``; values ``"ok"``,
-    ``"missing"``, ``"stale"`` (the stored specification or checksum differs from the
-    current one) or ``"outdated"`` (the solver sources changed since it was made:
-    ``contact-filters report --refresh`` re-solves it).
-    """
-    hashes = {k: source_hash(k) for k in SOURCES}
-    directory = Path(directory)
-    meta = _read_sidecar(directory)["fields"]
-    out = {}
-    for name, fs in SCENES.items():
-        fp = _fingerprint(fs.spec())
-        for kind in ("fe", "boussinesq"):
-            key = f"{name}/{kind}"
-            m = meta.get(key)
-            if m is None or not (directory / m["file"]).exists():
-                out[key] = "missing"
-            elif m.get("fingerprint") != fp or _sha256(directory / m["file"]) != m["sha256"]:
-                out[key] = "stale"
-            elif m.get("source_sha256") != hashes[kind]:
-                out[key] = "outdated"
-            else:
-                out[key] = "ok"
-    return out
-
-
-# --- field generation (solvers) ----------------------------------------------------------
-def _solve_fe(fs: FieldScene, path: Path) -> dict:
-    import dolfinx_solver  # noqa: F401  (before dolfinx / petsc4py)
-    import pyvista
-
-    import fem
-
-    x, r = fs.grid()
-    model = fem.build_model(fs.scene, x, r, positions=[fs.position], **fs.fe())
-    try:
-        if fs.mode == "approach":
-            res = model.solve_approach(fs.scene.approach, fs.position)
-        else:
-            res = model.solve_load(fs.scene.load, fs.position)
-        tmp = path.with_name(f".{path.stem}.{os.getpid()}.vtu")
-        written = Path(fem.write_fields(model, tmp))
-        grid = pyvista.read(written)
-        if float(np.max(grid["contact_pressure"])) < 1e-6 * fs.scene.peak_pressure:
-            written.unlink(missing_ok=True)
-            raise ValueError(
-                f"fem.write_fields wrote an empty contact_pressure for {fs.name} (max "
-                f"{float(np.max(grid['contact_pressure'])):.3g} Pa): field not stored"
-            )
-        note = "fem.write_fields contact_pressure"
-        grid.field_data["position_m"] = [fs.position]
-        grid.field_data["semi_length_m"] = [fs.scene.semi_length]
-        grid.save(str(tmp), binary=True)
-        if written != tmp:
-            written.unlink(missing_ok=True)
-        tmp.replace(path)
-        return {
-            "force_N": res.force,
-            "approach_m": res.approach,
-            "dofs": res.dofs,
-            "newton_iterations": res.newton_iterations,
-            "residual": res.residual,
-            "symmetry": model.layout.symmetry,
-            "points": grid.n_points,
-            "cells": grid.n_cells,
-            "pressure_source": note,
-        }
-    finally:
-        model.close()
-
-
-def _solve_boussinesq(fs: FieldScene, path: Path) -> dict:
-    import pyvista
-
-    from filters import boussinesq
-
-    x, r = fs.grid()
-    sol = boussinesq.solve(fs.scene, x, r, position=fs.position, mode=fs.mode, **BOUSSINESQ_OPTIONS)
-    dx, dy = float(sol.x[1] - sol.x[0]), float(sol.y[1] - sol.y[0])
-    img = pyvista.ImageData(
-        dimensions=(sol.x.size, sol.y.size, 1),
-        spacing=(dx, dy, 1.0),
-        origin=(float(sol.x[0]), float(sol.y[0]), 0.0),
-    )
-    img.point_data["contact_pressure"] = np.asarray(sol.pressure).ravel(order="F")
-    img.point_data["displacement_z"] = np.asarray(sol.displacement).ravel(order="F")
-    img.field_data["position_m"] = [fs.position]
-    img.field_data["semi_length_m"] = [fs.scene.semi_length]
-    tmp = path.with_name(f".{path.stem}.{os.getpid()}.vti")
-    img.save(str(tmp), binary=True)
-    tmp.replace(path)
-    return {
-        "force_N": sol.load,
-        "approach_m": sol.approach,
-        "iterations": sol.iterations,
-        "residual": sol.residual,
-        "message": sol.message,
-        "cells": int(sol.pressure.size),
-    }
-
-
-def _provenance(prov: dict) -> dict:
-    """:func:`validation.store.provenance` plus the versions of the VTK tool chain."""
-    from importlib import metadata
-
-    for name in ("pyvista", "vtk", "meshio"):
-        try:
-            prov["packages"][name] = metadata.version(name)
-        except metadata.PackageNotFoundError:
-            continue
-    return prov
-
-
-def generate_fields(
-    directory: Path = FIELDS_DIR,
-    *,
-    only_stale: bool = True,
-    kinds: tuple[str, ...] = ("fe", "boussinesq"),
-    names: tuple[str, ...] | None = None,
-    progress: bool = True,
-) -> dict[str, str]:
-    """Solve the render scenes and store their fields with provenance.
-
-    Parameters
-    ----------
-    directory : path
-        Target directory (created).
-    only_stale : bool
-        Solve only fields that are missing or stale (:func:`field_status`).
-    kinds : tuple of {"fe", "boussinesq"}
-        Which solvers to run.
-    names : tuple of str or None
-        Scenes of :data:`SCENES` to solve; None: all.
-    progress : bool
-        tqdm progress bar on stderr.
-
-    Returns
-    -------
-    dict
-        ``"<scene>/<kind>"`` -> ``"written"``, ``"ok"`` (kept) or ``"failed: <reason>"``
-        (a failed solve is reported, the others go on).
-    """
-    from tqdm import tqdm
-
-    from validation.store import provenance
-
-    directory = Path(directory)
-    directory.mkdir(parents=True, exist_ok=True)
-    status = field_status(directory)
-    meta = _read_sidecar(directory)
-    meta.setdefault("fields", {})
-    meta["description"] = (
-        "Small FE and Boussinesq solves of the report's render scenes "
-        "(reports/renders.py); pictures, not reference numbers"
-    )
-    unknown = sorted(set(names or ()) - set(SCENES))
-    if unknown:
-        raise ValueError(f"names must be scenes of {sorted(SCENES)}, got {unknown}")
-    jobs = [
-        (n, k)
-        for n in (names or SCENES)
-        for k in kinds
-        if not only_stale or status[f"{n}/{k}"] != "ok"
-    ]
-    done = {k: "ok" for k, s in status.items() if s == "ok"}
-    for name, kind in tqdm(jobs, desc="render fields", disable=not progress, file=sys.stderr):
-        fs = SCENES[name]
-        path = directory / f"{name}__{kind}.{'vtu' if kind == 'fe' else 'vti'}"
-        t0 = time.perf_counter()
-        try:
-            stats = (_solve_fe if kind == "fe" else _solve_boussinesq)(fs, path)
-        except Exception as exc:  # noqa: BLE001 - one failed scene must not stop the rest
-            done[f"{name}/{kind}"] = f"failed: {type(exc).__name__}: {exc}"
-            continue
-        meta["fields"][f"{name}/{kind}"] = {
-            "file": path.name,
-            "kind": kind,
-            "spec": fs.spec(),
-            "fingerprint": _fingerprint(fs.spec()),
-            "source_sha256": source_hash(kind),
-            "statistics": stats,
-            "wall_time_s": time.perf_counter() - t0,
-            "provenance": _provenance(provenance()),
-            "sha256": _sha256(path),
-        }
-        _write_sidecar(directory, meta)
-        done[f"{name}/{kind}"] = "written"
-    return done
-
-
-# --- rendering ---------------------------------------------------------------------------
 def _pv():
     import pyvista
 
@@ -552,7 +165,7 @@ def _render_fe(pv, path: Path, field: Path, title: str) -> None:
         position="upper_left",
     )
     _camera(pl, "iso")
-    pl.screenshot(str(path))
+    _screenshot(pl, path)
     pl.close()
 
 
@@ -619,7 +232,7 @@ def _render_pressure_pair(pv, path: Path, fe: Path | None, bq: Path | None, titl
         pl.enable_parallel_projection()
         # the panel is 400 px wide, 520 px high: +-2.4 a across
         pl.camera.parallel_scale = 2.4 * WINDOW_SIZE[1] / (WINDOW_SIZE[0] / 2)
-    pl.screenshot(str(path))
+    _screenshot(pl, path)
     pl.close()
 
 
@@ -669,12 +282,35 @@ def _render_roughness(pv, path: Path) -> None:
         position="upper_left",
     )
     _camera(pl, "wheel")
-    pl.screenshot(str(path))
+    _screenshot(pl, path)
     pl.close()
 
 
+def _inputs(png: str, directory: Path) -> tuple[str | None, list[Path | None]]:
+    """(scene, stored field files) a render needs; a missing or corrupt field is None."""
+
+    def stored(name, kind):
+        try:
+            return fields.stored(name, kind, directory)[0]
+        except (fields.store.ReferenceDataError, OSError, ValueError):
+            return None
+
+    stem = png.removesuffix(".png")
+    if stem.startswith("fe_"):
+        name = stem.removeprefix("fe_")
+        return name, [stored(name, "fe")]
+    if stem.startswith("pressure_"):
+        name = stem.removeprefix("pressure_")
+        return name, [stored(name, "fe"), stored(name, "boussinesq")]
+    return None, []
+
+
 def render_all(
-    out_dir: Path, *, directory: Path = FIELDS_DIR, progress: bool = True, force: bool = False
+    out_dir: Path,
+    *,
+    directory: Path = fields.FIELDS_DIR,
+    progress: bool = True,
+    force: bool = False,
 ) -> dict[str, str]:
     """Draw every render of :data:`RENDERS` into ``out_dir`` from the stored fields.
 
@@ -683,7 +319,7 @@ def render_all(
     out_dir : path
         Where the PNG files go (created).
     directory : path
-        Stored field files.
+        Stored field files (:mod:`validation.fields`).
     progress : bool
         tqdm progress bar on stderr.
     force : bool
@@ -699,13 +335,6 @@ def render_all(
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     directory = Path(directory)
-    status = field_status(directory)
-    meta = _read_sidecar(directory)["fields"]
-
-    def stored(name, kind):
-        key = f"{name}/{kind}"
-        return directory / meta[key]["file"] if status[key] != "missing" else None
-
     if not offscreen_works():
         return {k: "off-screen rendering does not work on this machine" for k in RENDERS}
     pv = _pv()
@@ -713,20 +342,12 @@ def render_all(
     result: dict[str, str] = {}
     for png in tqdm(RENDERS, desc="renders", disable=not progress, file=sys.stderr):
         path = out_dir / png
-        stem = png.removesuffix(".png")
-        if stem.startswith("fe_"):
-            name = stem.removeprefix("fe_")
-            inputs = [stored(name, "fe")]
-        elif stem.startswith("pressure_"):
-            name = stem.removeprefix("pressure_")
-            inputs = [stored(name, "fe"), stored(name, "boussinesq")]
-        else:
-            name, inputs = None, []
+        name, inputs = _inputs(png, directory)
         have = [p for p in inputs if p is not None]
         if inputs and not have:
             result[png] = (
                 "field not generated yet: run 'contact-filters report --refresh' "
-                f"(needs {', '.join(f'{name}/{k}' for k in ('fe', 'boussinesq'))})"
+                f"(needs {', '.join(f'{name}/{k}' for k in fields.KINDS)})"
             )
             path.unlink(missing_ok=True)
             continue
@@ -734,21 +355,18 @@ def render_all(
         if not force and path.exists() and path.stat().st_mtime >= newest:
             result[png] = "ok"
             continue
-        tmp = path.with_name(f".{stem}.{os.getpid()}.png")
         try:
-            if stem.startswith("fe_"):
-                _render_fe(pv, tmp, inputs[0], SCENES[name].title)
-            elif stem.startswith("pressure_"):
-                _render_pressure_pair(pv, tmp, inputs[0], inputs[1], SCENES[name].title)
+            if png.startswith("fe_"):
+                _render_fe(pv, path, inputs[0], fields.SCENES[name].title)
+            elif png.startswith("pressure_"):
+                _render_pressure_pair(pv, path, *inputs, fields.SCENES[name].title)
             else:
-                _render_roughness(pv, tmp)
+                _render_roughness(pv, path)
         except Exception as exc:  # noqa: BLE001 - a broken render must not stop the report
-            tmp.unlink(missing_ok=True)
             result[png] = f"render failed: {type(exc).__name__}: {exc}"
             continue
-        tmp.replace(path)
         result[png] = "ok"
-        if stem.startswith("pressure_") and None in inputs:
+        if png.startswith("pressure_") and None in inputs:
             result[png] = (
                 "ok (partial: "
                 + ("FE" if inputs[0] is None else "Boussinesq")
@@ -762,10 +380,6 @@ BASELINE_DIR = Path(__file__).resolve().parent / "baseline"
 
 
 if __name__ == "__main__":
-    # python -m reports.renders            solve missing/stale fields, draw into reports/out
+    # python -m reports.renders            draw into reports/out from the stored fields
     # python -m reports.renders baseline   redraw reports/baseline/ from the stored fields
-    if sys.argv[1:] == ["baseline"]:
-        print(render_all(BASELINE_DIR, force=True))
-    else:
-        print(generate_fields())
-        print(render_all(Path("reports/out")))
+    print(render_all(BASELINE_DIR if sys.argv[1:] == ["baseline"] else Path("reports/out")))

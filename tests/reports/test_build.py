@@ -1,10 +1,11 @@
-"""The HTML report (reports/build.py, reports/cli.py): builds from the stored data."""
+"""The HTML report (reports/build.py, reports/sections.py, reports/cli.py): builds from
+the stored data."""
 
 import re
 
 import pytest
 
-from reports import build, cli, renders
+from reports import build, cli, renders, sections
 from validation import compare
 
 
@@ -144,10 +145,52 @@ def test_recommended_range_from_the_stability_map(tmp_path):
         "error_type": [["", ""]] * 6,
     }
     stability.store_results(res, directory=tmp_path)
-    rng = build._range_from_stability(tmp_path)
+    rng = sections.range_from_stability(tmp_path)
     assert (
-        rng["window"] == "cosine (stability map), within 1 dB at CR 10: f_ND &le; 0.5; CR 1: none"
+        rng["window"] == "cosine (stability map), within 1 dB at CR 10: f_ND \u2264 0.5; CR 1: none"
     )
     assert rng["mattress"] == (
         "cosine (stability map), within 1 dB at CR 10: all f_ND to 2; CR 1: all f_ND to 2"
     )
+
+
+def test_cells_and_notes_are_escaped():
+    """Every value the sections hand to the template shall be escaped: a table cell, a
+    caption, a command or a build note holding markup shall show as text, never as
+    markup (the page holds no script)."""
+    evil = "<script>alert(1)</script>"
+    page = build.render_page(
+        [
+            {
+                "id": "summary",
+                "title": "T & <i>t</i>",
+                "blocks": [
+                    {
+                        "kind": "table",
+                        "head": [evil],
+                        "rows": [[evil], [[evil, "second line"]]],
+                        "formats": [None],
+                        "strong": [0],
+                        "cls": "num",
+                    },
+                    {
+                        "kind": "figure",
+                        "src": 'x" onerror="alert(1)',
+                        "caption": evil,
+                        "cls": "fig",
+                    },
+                    {"kind": "missing", "what": evil, "command": evil},
+                    {"kind": "text", "parts": [("text", evil), ("code", evil)], "cls": ""},
+                ],
+            }
+        ],
+        [evil],
+        evil,
+    )
+    assert "<script" not in page
+    assert "<i>t</i>" not in page and "T &amp; &lt;i&gt;t&lt;/i&gt;" in page
+    esc = "&lt;script&gt;alert(1)&lt;/script&gt;"
+    assert page.count(esc) >= 8, page
+    assert f"<td><b>{esc}</b></td>" in page
+    assert f"<b>{esc}<br>second line</b>" in page  # a list cell: lines, each escaped
+    assert 'src="x&#34; onerror=&#34;alert(1)"' in page
