@@ -30,6 +30,8 @@ import urllib.request
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from filters._io import write_atomic
+
 __all__ = ["CHROMIUM", "CHROMIUM_FLAGS", "PageCheck", "check_page", "find_chromium"]
 
 #: Default Chromium executable (Debian package ``chromium``).
@@ -347,12 +349,7 @@ def check_page(
             )
             if screenshot is not None:
                 shot = dt.call("Page.captureScreenshot", {"format": "png"})
-                screenshot = Path(screenshot)
-                screenshot.parent.mkdir(parents=True, exist_ok=True)
-                tmp = screenshot.with_name(f".{screenshot.name}.{os.getpid()}.tmp")
-                tmp.write_bytes(base64.b64decode(shot["data"]))
-                tmp.replace(screenshot)
-                check.screenshot = screenshot
+                check.screenshot = write_atomic(Path(screenshot), base64.b64decode(shot["data"]))
             check.console_errors = _console_errors(dt.events)
             return check
         finally:

@@ -477,31 +477,38 @@ def _stored_chart(ctx, module, png, draw, caption, what, cls="fig") -> list[dict
     ]
 
 
-def speed(ctx: Context) -> list[dict]:
-    """Speed against accuracy."""
-    return _stored_chart(
-        ctx,
+#: Charts of stored validation tables: section -> (validation module, png, figure
+#: function, caption, what, css class).
+_CHARTS = {
+    "speed": (
         "speed_accuracy",
         "speed_accuracy.png",
         figures.plot_speed_accuracy,
         "Wall time per wheel position against the largest one-third-octave band error of "
         "the cosine CR 10 filter effect, each model at several resolutions.",
         "Speed-accuracy chart",
-    )
-
-
-def stability(ctx: Context) -> list[dict]:
-    """Stability map."""
-    return _stored_chart(
-        ctx,
+        "fig",
+    ),
+    "stability": (
         "stability",
         "stability_map.png",
         figures.plot_stability_map,
         "Band error of each model against the reference over curvature ratio and f_ND "
         "band: green within 1 dB, yellow within 3 dB, red beyond.",
         "Stability map",
-        cls="wide",
-    )
+        "wide",
+    ),
+}
+
+
+def speed(ctx: Context) -> list[dict]:
+    """Speed against accuracy."""
+    return _stored_chart(ctx, *_CHARTS["speed"])
+
+
+def stability(ctx: Context) -> list[dict]:
+    """Stability map."""
+    return _stored_chart(ctx, *_CHARTS["stability"])
 
 
 # --- renders -------------------------------------------------------------------------------
