@@ -510,6 +510,20 @@ def _update(p, t, g, tau, dp_idx, dp_val):  # pragma: no cover - jitted
     return m, overlap
 
 
+@numba.njit(cache=True, inline="always")
+def _mirror(i, i0, mode):  # pragma: no cover - jitted
+    """Index distance from cell i to the mirror image of cell i0 (-1: no image).
+
+    ``mode`` 0 plain (no image), 1 "hs" (plane on the boundary before cell 0),
+    2 "ws" (plane through cell 0, which is its own image).
+    """
+    if mode == 1:
+        return i + i0 + 1
+    if mode == 2 and i0 > 0:
+        return i + i0
+    return -1
+
+
 @numba.njit(cache=True)
 def _add_cells(u, quad, idx, val, m, mode_x, mode_y):  # pragma: no cover - jitted
     """u += sum_k val[k] K(., cell idx[k]), mirror images per axis mode (0 plain, 1 hs, 2 ws)."""
@@ -520,18 +534,10 @@ def _add_cells(u, quad, idx, val, m, mode_x, mode_y):  # pragma: no cover - jitt
         v = val[k]
         for i in range(nx):
             di = abs(i - i0)
-            ei = -1
-            if mode_x == 1:
-                ei = i + i0 + 1
-            elif mode_x == 2 and i0 > 0:
-                ei = i + i0
+            ei = _mirror(i, i0, mode_x)
             for j in range(ny):
                 dj = abs(j - j0)
-                ej = -1
-                if mode_y == 1:
-                    ej = j + j0 + 1
-                elif mode_y == 2 and j0 > 0:
-                    ej = j + j0
+                ej = _mirror(j, j0, mode_y)
                 s = quad[di, dj]
                 if ej >= 0:
                     s += quad[di, ej]

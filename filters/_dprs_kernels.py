@@ -19,10 +19,10 @@ shrink, and a step that keeps the active weight unchanged lands on the root).
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 from numba import njit
+
+from ._mattress_kernels import window_indices
 
 _FAST = {"reassoc", "nsz", "arcp", "contract"}
 
@@ -129,15 +129,7 @@ def sweep(
     guess = delta_start
     for p in range(npos):
         c = centres[p] / dx
-        ilo = int(math.ceil(c - wx - 1e-9))
-        ihi = int(math.floor(c + wx + 1e-9))
-        clipped = False
-        if ilo < 0:
-            ilo = 0
-            clipped = True
-        if ihi > nx - 1:
-            ihi = nx - 1
-            clipped = True
+        ilo, ihi, clipped = window_indices(c, wx, nx)
         m = ihi - ilo + 1
         k = 0
         for a in range(m):

@@ -39,11 +39,20 @@ def write_atomic(path: Path, data: bytes | str) -> Path:
 
 
 def write_csv(
-    path: Path, header: Sequence[str], columns: Sequence[np.ndarray], comments: Sequence[str] = ()
+    path: Path,
+    header: Sequence[str],
+    columns: Sequence[np.ndarray],
+    comments: Sequence[str] = (),
+    *,
+    digits: int = 10,
+    lineterminator: str = "\r\n",
 ) -> Path:
     """Write equal-length columns to ``path`` atomically (temporary file, fsync, rename).
 
-    ``comments`` become ``# `` lines above the header; values use 10 significant digits.
+    The one CSV writer of the package. ``comments`` become ``# `` lines (ending in LF)
+    above the header; values use ``digits`` significant digits; rows end in
+    ``lineterminator`` (the :mod:`csv` default CRLF unless given; the measured-data
+    table uses LF).
     """
     path = Path(path)
     if len(header) != len(columns):
@@ -51,10 +60,10 @@ def write_csv(
     buf = io.StringIO(newline="")
     for c in comments:
         buf.write(f"# {c}\n")
-    w = csv.writer(buf)
+    w = csv.writer(buf, lineterminator=lineterminator)
     w.writerow(header)
     for row in zip(*columns, strict=True):
-        w.writerow([f"{float(vv):.10g}" for vv in row])
+        w.writerow([f"{float(vv):.{digits}g}" for vv in row])
     return write_atomic(path, buf.getvalue())
 
 

@@ -14,8 +14,8 @@ of Eq. 12 by the rectangle rule is
 a convex, non-decreasing, piecewise-linear function of delta whose breakpoints are the
 s_i. Its slope is ``k_dx * count(delta > s_i)``.
 
-Stable API (other modules, e.g. a time-domain wheel/rail model, call these directly;
-both take float64 arrays and floats and are ``@njit(cache=True)``):
+Stable API (other modules, e.g. a time-domain wheel/rail model or the DPRS kernels, call
+these directly; they take float64 arrays and floats and are ``@njit(cache=True)``):
 
 ``force_and_slope(s, delta, k_dx) -> (F, dF_ddelta)``
     Force [N] and its slope [N/m] at approach ``delta`` [m]. The slope counts the
@@ -28,6 +28,9 @@ both take float64 arrays and floats and are ``@njit(cache=True)``):
     position is a good one). ``iterations`` counts force evaluations after the first;
     it is negative if the iteration cap (``len(s) + 3``) was hit, which cannot happen
     in exact arithmetic and signals a non-finite input.
+``window_indices(c, w, n) -> (first, last, clipped)``
+    The samples 0 .. n-1 within ``w`` samples of the centre ``c`` (fractional), clipped
+    to the profile, and whether the profile end clipped them.
 
 Why Newton terminates exactly: on one linear piece the Newton step lands on the
 piece's own root. Because F is convex, every Newton iterate after the first lies at
@@ -57,7 +60,7 @@ import math
 import numpy as np
 from numba import njit
 
-__all__ = ["force_and_slope", "solve_load"]
+__all__ = ["force_and_slope", "solve_load", "window_indices"]
 
 # reassoc lets LLVM vectorise the reductions; inputs are validated finite upstream.
 _FAST = {"reassoc", "nsz", "arcp", "contract"}
@@ -151,6 +154,26 @@ def solve_load(s, load, k_dx, delta_guess):
 
 
 @njit(cache=True)
+def window_indices(c, w, n):
+    """Sample range of an integration window: (first, last, clipped).
+
+    The samples j = 0 .. n-1 with |j - c| <= w (``c`` the wheel centre and ``w`` the
+    half-window, both in samples; ends within 1e-9 sample of w are included), clipped
+    to the profile; ``clipped`` is True when the profile end cut the window.
+    """
+    lo = int(math.ceil(c - w - _SNAP))
+    hi = int(math.floor(c + w + _SNAP))
+    clipped = False
+    if lo < 0:
+        lo = 0
+        clipped = True
+    if hi > n - 1:
+        hi = n - 1
+        clipped = True
+    return lo, hi, clipped
+
+
+@njit(cache=True)
 def sweep(
     r, dx, centres, half_window, inv_2rm, k_dx, load, delta0, mode_load, delta_start, extents
 ):
@@ -189,15 +212,7 @@ def sweep(
     guess = delta_start
     for p in range(npos):
         c = centres[p] / dx
-        jlo = int(math.ceil(c - w - _SNAP))
-        jhi = int(math.floor(c + w + _SNAP))
-        clipped = False
-        if jlo < 0:
-            jlo = 0
-            clipped = True
-        if jhi > nr - 1:
-            jhi = nr - 1
-            clipped = True
+        jlo, jhi, clipped = window_indices(c, w, nr)
         m = jhi - jlo + 1
         off = jlo - c
         if not (abs(off - y_off) <= _SNAP and m <= y_len):

@@ -19,6 +19,15 @@ MIN_SAMPLES_PER_CONTACT = 20
 UNIFORM_RTOL = 1e-6
 
 
+def scene(value, name: str = "scene"):
+    """Return ``value`` after checking it is a :class:`filters.Scene` (TypeError otherwise)."""
+    from .scene import Scene  # scene.py imports this module: import on use
+
+    if not isinstance(value, Scene):
+        raise TypeError(f"{name} must be a filters.Scene, got {type(value).__name__}")
+    return value
+
+
 def positive(name: str, value, *, allow_zero: bool = False) -> float:
     """Return ``value`` as float after checking it is a finite real > 0."""
     if isinstance(value, bool) or not isinstance(value, Real | np.floating | np.integer):
@@ -72,11 +81,8 @@ def finite_array(name: str, value, *, ndim: int | None = 1) -> np.ndarray:
     return arr
 
 
-def uniform_grid(name: str, x) -> tuple[np.ndarray, float]:
-    """Check a strictly increasing, uniformly spaced 1-D grid; return (x, dx)."""
-    x = finite_array(name, x)
-    if x.size < 2:
-        raise ValueError(f"{name} needs at least 2 samples, got {x.size}")
+def increasing(name: str, x: np.ndarray) -> np.ndarray:
+    """Return the differences of the 1-D array ``x`` after checking they are all > 0."""
     d = np.diff(x)
     if not np.all(d > 0):
         i = int(np.flatnonzero(d <= 0)[0])
@@ -84,6 +90,15 @@ def uniform_grid(name: str, x) -> tuple[np.ndarray, float]:
             f"{name} must be strictly increasing; {name}[{i + 1}] = {x[i + 1]!r} <= "
             f"{name}[{i}] = {x[i]!r}"
         )
+    return d
+
+
+def uniform_grid(name: str, x) -> tuple[np.ndarray, float]:
+    """Check a strictly increasing, uniformly spaced 1-D grid; return (x, dx)."""
+    x = finite_array(name, x)
+    if x.size < 2:
+        raise ValueError(f"{name} needs at least 2 samples, got {x.size}")
+    d = increasing(name, x)
     dx = (x[-1] - x[0]) / (x.size - 1)
     dev = np.max(np.abs(d - dx))
     if dev > UNIFORM_RTOL * dx + 1e-15:
@@ -124,6 +139,22 @@ def sampling(dx: float, semi_length: float, *, minimum: int = MIN_SAMPLES_PER_CO
             f"contact length 2a = {2 * semi_length:.4g} m; at least {minimum} are required "
             f"(dx <= {2 * semi_length / minimum:.4g} m)"
         )
+
+
+def default_positions(x: np.ndarray, half_window: float, *, note: str = "") -> np.ndarray:
+    """Every sample of ``x`` at least ``half_window`` [m] inside the profile ends.
+
+    ValueError ("profile too short for the contact") when there is none; ``note`` is
+    inserted after "integration window" in that message (e.g. the window option).
+    """
+    tol = 1e-9 * max(1.0, abs(x[-1]))
+    keep = (x >= x[0] + half_window - tol) & (x <= x[-1] - half_window + tol)
+    if not keep.any():
+        raise ValueError(
+            f"profile too short for the contact: length {x[-1] - x[0]:.4g} m, but the "
+            f"integration window{note} needs {2 * half_window:.4g} m"
+        )
+    return x[keep]
 
 
 def positions(positions, x: np.ndarray, half_window: float) -> np.ndarray:

@@ -27,7 +27,7 @@ from .scene import Scene
 __all__ = [
     "cosine_profile",
     "cosine_response",
-    "cosine_filter_effect",
+    "cosine_transfer",
     "banded_cosine_filter_effect",
     "load_versus_amplitude",
     "ProfileRun",
@@ -135,7 +135,7 @@ def cosine_response(
     return float(out[0]), float(out[1])
 
 
-def cosine_filter_effect(
+def cosine_transfer(
     scene: Scene,
     model: str,
     f_nd,
@@ -145,9 +145,12 @@ def cosine_filter_effect(
     options: dict | None = None,
     progress: Callable[[int], None] | None = None,
 ) -> np.ndarray:
-    """Filter effect H = (q_crest - q_trough) / (2A) of a cosine at constant load.
+    """A model's signed transfer H(f_ND) measured with cosine roughness at constant load.
 
-    README, Definitions: "Filter effect".
+    At each f_ND the model answers the constant-load question with the wheel on a crest
+    and on a trough of a cosine of wavelength lambda = 2a / f_ND, and
+    H = (q_crest - q_trough) / (2A) (:func:`filters.bands.cosine_filter_effect`;
+    README, Definitions: "Filter effect").
 
     Parameters
     ----------
@@ -160,37 +163,46 @@ def cosine_filter_effect(
     curvature_ratio : float, optional
         CR = 1/(A k^2 R) (seed section 5.1); the amplitude follows per wavelength.
     amplitude : float, optional
-        A fixed amplitude [m] instead of a curvature ratio (exactly one of the two).
+        A fixed amplitude [m] > 0 instead of a curvature ratio (exactly one of the two).
     options : dict, optional
         Extra keyword options for the model.
+    progress : callable, optional
+        Called with 1 after each f_ND.
 
     Returns
     -------
     H : ndarray
         Signed filter effect per f_ND (dimensionless); |H| in dB is 20 log10 |H|.
+
+    Examples
+    --------
+    The window's H is sin(pi f_ND) / (pi f_ND) (seed Eq. 13), here 2/pi at f_ND = 1/2:
+
+    >>> h = cosine_transfer(Scene(approach=40e-6), "window", [0.5], amplitude=1e-6)
+    >>> round(float(h[0]), 3), round(2 / math.pi, 3)
+    (0.637, 0.637)
     """
     f = v.finite_array("f_nd", np.atleast_1d(np.asarray(f_nd, dtype=float)))
     if np.any(f <= 0):
         raise ValueError("f_nd must be > 0")
     if (curvature_ratio is None) == (amplitude is None):
         raise ValueError("give exactly one of curvature_ratio or amplitude [m]")
-    out = np.empty_like(f)
+    crest, trough, amps = (np.empty_like(f) for _ in range(3))
     for i, fi in enumerate(f):
         lam = 2.0 * scene.semi_length / fi
-        amp = (
+        amps[i] = (
             amplitude
             if amplitude is not None
             else amplitude_for_curvature_ratio(
                 wavelength=lam, curvature_ratio=curvature_ratio, wheel_radius=scene.wheel_radius
             )
         )
-        crest, trough = cosine_response(
-            scene, model, wavelength=lam, amplitude=amp, options=options
+        crest[i], trough[i] = cosine_response(
+            scene, model, wavelength=lam, amplitude=amps[i], options=options
         )
-        out[i] = (crest - trough) / (2.0 * amp)
         if progress is not None:
             progress(1)
-    return out
+    return bands.cosine_filter_effect(crest, trough, amps)[0]
 
 
 def banded_cosine_filter_effect(
@@ -227,7 +239,7 @@ def banded_cosine_filter_effect(
         raise ValueError(f"points_per_band must be >= 1, got {points_per_band}")
     # k log-equal steps per band, band edges included (shared by neighbouring bands)
     f_dense = np.geomspace(lower[0], upper[-1], k * centres.size + 1)
-    h = cosine_filter_effect(
+    h = cosine_transfer(
         scene,
         model,
         f_dense,

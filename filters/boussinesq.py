@@ -179,8 +179,7 @@ class SweepResult:
 
 # --------------------------------------------------------------------------- checks
 def _check_common(scene, mode, resolution, window, tol, max_iter) -> tuple[float, float, float]:
-    if not isinstance(scene, Scene):
-        raise TypeError(f"scene must be a filters.Scene, got {type(scene).__name__}")
+    v.scene(scene)
     if mode not in ("load", "approach"):
         raise ValueError(f"mode must be 'load' or 'approach', got {mode!r}")
     res = v.in_range("resolution", resolution, 4.0, 512.0, closed=True)
@@ -475,24 +474,58 @@ def _solution(prob: _Problem, g: _Grid, out, xc: float, iterations: int, grown) 
             + ", ".join(f"({w[0]:.3g}, {w[1]:.3g})" for w in grown)
             + " Hertz semi-axes (x, y)"
         )
-    area = float(np.sum(g.weights * (out.pressure > 0))) * g.hx * g.hy
+    return _contact_solution(
+        out,
+        x=xc + xi,
+        y=eta,
+        weights=g.weights,
+        cell_size=(g.hx, g.hy),
+        contact_modulus=prob.scene.contact_modulus,
+        position=float(xc),
+        iterations=iterations,
+        message=msg,
+        unfold=g.full,
+    )
+
+
+def _contact_solution(
+    out,
+    *,
+    x,
+    y,
+    weights,
+    cell_size,
+    contact_modulus,
+    position,
+    iterations,
+    message,
+    symmetry=("plain", "plain"),
+    unfold=None,
+) -> ContactSolution:
+    """The :class:`ContactSolution` of a Polonsky-Keer result ``out`` (``PKResult``).
+
+    ``unfold`` maps the stored (symmetric) arrays to the full grid (None: keep them);
+    the contact area is counted on the stored cells with their mirror ``weights``.
+    """
+    full = unfold or (lambda a: a)
+    hx, hy = cell_size
     return ContactSolution(
-        xc + xi,
-        eta,
-        g.full(out.pressure),
-        g.full(out.displacement),
-        g.full(out.gap),
-        float(out.load),
-        float(out.approach),
-        area,
-        float(xc),
-        iterations,
-        float(out.residual),
-        bool(out.success),
-        msg,
-        (g.hx, g.hy),
-        prob.scene.contact_modulus,
-        ("plain", "plain"),
+        x=x,
+        y=y,
+        pressure=full(out.pressure),
+        displacement=full(out.displacement),
+        gap=full(out.gap),
+        load=float(out.load),
+        approach=float(out.approach),
+        contact_area=float(np.sum(weights * (out.pressure > 0))) * hx * hy,
+        position=position,
+        iterations=iterations,
+        residual=float(out.residual),
+        success=bool(out.success),
+        message=message,
+        cell_size=cell_size,
+        contact_modulus=contact_modulus,
+        symmetry=symmetry,
     )
 
 
@@ -686,24 +719,17 @@ def solve_gap(
         (np.arange(n) + (0.5 if m == "hs" else 0.0)) * d
         for n, m, d in zip(h.shape, symmetry, (hx, hy), strict=True)
     ]
-    area = float(np.sum(w * (out.pressure > 0))) * hx * hy
-    return ContactSolution(
-        xs[0],
-        xs[1],
-        out.pressure,
-        out.displacement,
-        out.gap,
-        float(out.load),
-        float(out.approach),
-        area,
-        0.0,
-        out.iterations,
-        float(out.residual),
-        True,
-        out.message,
-        (hx, hy),
-        em,
-        (str(symmetry[0]), str(symmetry[1])),
+    return _contact_solution(
+        out,
+        x=xs[0],
+        y=xs[1],
+        weights=w,
+        cell_size=(hx, hy),
+        contact_modulus=em,
+        position=0.0,
+        iterations=out.iterations,
+        message=out.message,
+        symmetry=(str(symmetry[0]), str(symmetry[1])),
     )
 
 

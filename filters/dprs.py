@@ -176,8 +176,7 @@ def bed(scene: Scene) -> WinklerBed:
     >>> round(w.linearised_stiffness / s.stiffness, 6)
     1.333333
     """
-    if not isinstance(scene, Scene):
-        raise TypeError(f"scene must be a filters.Scene, got {type(scene).__name__}")
+    v.scene(scene)
     a, b, d0, p0 = scene.semi_length, scene.semi_width, scene.approach, scene.load
     k = 2.0 * p0 / (math.pi * a * b * d0)
     return WinklerBed(
@@ -248,13 +247,7 @@ def _check_lines(r: np.ndarray, lateral) -> tuple[np.ndarray, np.ndarray | None]
             f"lateral needs at least 2 lines for a 2-D r, got {lat.size}; pass r as 1-D "
             "(lateral=None) for roughness uniform across the width"
         )
-    d = np.diff(lat)
-    if not np.all(d > 0):
-        i = int(np.flatnonzero(d <= 0)[0])
-        raise ValueError(
-            f"lateral must be strictly increasing; lateral[{i + 1}] = {lat[i + 1]!r} <= "
-            f"lateral[{i}] = {lat[i]!r}"
-        )
+    v.increasing("lateral", lat)
     return np.ascontiguousarray(r), lat
 
 
@@ -356,8 +349,7 @@ def solve(
     >>> bool(abs(res.force[0] / 50e3 - 1) < 1e-3)
     True
     """
-    if not isinstance(scene, Scene):
-        raise TypeError(f"scene must be a filters.Scene, got {type(scene).__name__}")
+    v.scene(scene)
     if mode not in ("load", "approach"):
         raise ValueError(f"mode must be 'load' or 'approach', got {mode!r}")
     window = v.positive("window", window)
@@ -384,13 +376,7 @@ def solve(
         )
     half = window * a
     if positions is None:
-        tol = 1e-9 * max(1.0, abs(x[-1]))
-        pos = x[(x >= x[0] + half - tol) & (x <= x[-1] - half + tol)]
-        if pos.size == 0:
-            raise ValueError(
-                f"profile too short for the contact: length {x[-1] - x[0]:.4g} m, but the "
-                f"integration window needs {2 * half:.4g} m"
-            )
+        pos = v.default_positions(x, half)
     else:
         pos = v.positions(positions, x, half)
     mode_load = mode == "load"

@@ -45,11 +45,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import _lines
 from . import _mattress_kernels as _k
 from . import _validate as v
 from .errors import ContactEdgeError, ConvergenceError
 from .scene import Scene
-from .window import _centre_line, _check_scene
 
 __all__ = [
     "MAX_WINDOW",
@@ -109,7 +109,7 @@ def parameters(scene: Scene) -> MattressParameters:
     >>> round(p.radius, 6), round(p.stiffness / (s.plane_strain_modulus / 2), 9)
     (0.23, 1.0)
     """
-    scene = _check_scene(scene)
+    scene = v.scene(scene)
     a, d0, p0 = scene.semi_length, scene.approach, scene.load
     rm = a * a / (2.0 * d0)
     return MattressParameters(radius=rm, stiffness=1.5 * p0 * rm / a**3)
@@ -157,24 +157,6 @@ class MattressResult:
     mode: str
     success: bool
     message: str
-
-
-def _prepare(scene, x, r, positions, lateral, window: float):
-    x, r, dx = v.profile(x, r, lateral=lateral)
-    r = _centre_line(r, lateral)
-    v.sampling(dx, scene.semi_length)
-    half = window * scene.semi_length
-    if positions is None:
-        tol = 1e-9 * max(1.0, abs(x[-1]))
-        keep = (x >= x[0] + half - tol) & (x <= x[-1] - half + tol)
-        positions = x[keep]
-        if positions.size == 0:
-            raise ValueError(
-                f"profile too short for the contact: length {x[-1] - x[0]:.4g} m, but the "
-                f"integration window (window = {window:g}) needs {2 * half:.4g} m"
-            )
-    pos = v.positions(positions, x, half)
-    return x, np.ascontiguousarray(r), dx, pos
 
 
 def solve(
@@ -259,13 +241,15 @@ def solve(
 
 def _solve(scene, x, r, positions, lateral, mode, window, *, extents: bool) -> MattressResult:
     """:func:`solve`; without ``extents`` the contact extent is not scanned (NaN)."""
-    scene = _check_scene(scene)
+    scene = v.scene(scene)
     if not isinstance(mode, str):
         raise TypeError(f"mode must be a str ('load' or 'approach'), got {type(mode).__name__}")
     if mode not in ("load", "approach"):
         raise ValueError(f"mode must be 'load' or 'approach', got {mode!r}")
     window = v.in_range("window", window, 1.0, MAX_WINDOW, closed=False)
-    x, r, dx, pos = _prepare(scene, x, r, positions, lateral, window)
+    x, r, dx, pos = _lines.prepare(
+        scene, x, r, positions, lateral, window * scene.semi_length, note=f" (window = {window:g})"
+    )
 
     par = parameters(scene)
     a, d0, p0 = scene.semi_length, scene.approach, scene.load

@@ -35,8 +35,6 @@ several lines); the seed, sections 2.4 and 2.5.
 from __future__ import annotations
 
 import argparse
-import csv
-import io
 import math
 import sys
 import time
@@ -48,7 +46,7 @@ import numpy as np
 
 from . import _validate as v
 from . import bands
-from ._io import write_atomic
+from ._io import write_csv as _write_csv
 from .models import MODELS, get_model
 from .scene import STEEL_E, STEEL_NU, Scene
 
@@ -285,8 +283,7 @@ def run_models(
     >>> round(float(res.centre_level[i]), 2), bool(abs(res.filter_effect["window"][i] - g) < 0.01)
     (-3.01, True)
     """
-    if not isinstance(scene, Scene):
-        raise TypeError(f"scene must be a filters.Scene, got {type(scene).__name__}")
+    v.scene(scene)
     x, r, dx = v.profile(x, r, lateral=lateral)
     for m in models:
         if m not in MODELS:
@@ -330,12 +327,7 @@ def run_models(
         centre_level=line_levels[centre],
         line_levels=line_levels,
         parameters=dict(
-            wheel_radius_m=scene.wheel_radius,
-            rail_radius_m=scene.rail_radius,
-            load_N=scene.load,
-            approach_m=scene.approach,
-            semi_length_m=a,
-            semi_width_m=scene.semi_width,
+            **scene.as_dict(),
             speed_m_per_s=speed,
             dx_m=dx,
             positions=n_span,
@@ -380,33 +372,17 @@ def write_csv(
     columns (e.g. the combined roughness). ``header`` lines are written as ``# ``
     comments first.
     """
-    path = Path(path)
-    buf = io.StringIO()
-    for line in header:
-        buf.write(f"# {line}\n")
-    for k, val in result.parameters.items():
-        buf.write(f"# {k}: {val}\n")
-    w = csv.writer(buf, lineterminator="\n")
     first = "frequency_Hz" if result.axis == "frequency" else "wavelength_centre_m"
-    cols = [first, "wavelength_m", "input_level_dB_re_1um", "centre_line_level_dB_re_1um"]
-    cols += [f"{m}_equivalent_level_dB_re_1um" for m in result.equivalent_level]
-    cols += [f"{m}_filter_effect_dB" for m in result.filter_effect]
     extra = extra or {}
-    cols += list(extra)
-    w.writerow(cols)
-    for j in range(result.centres.size):
-        row = [
-            result.centres[j],
-            result.wavelength[j],
-            result.input_level[j],
-            result.centre_level[j],
-        ]
-        row += [result.equivalent_level[m][j] for m in result.equivalent_level]
-        row += [result.filter_effect[m][j] for m in result.filter_effect]
-        row += [extra[k][j] for k in extra]
-        w.writerow([f"{val:.6g}" for val in row])
-    write_atomic(path, buf.getvalue())
-    return path
+    names = [first, "wavelength_m", "input_level_dB_re_1um", "centre_line_level_dB_re_1um"]
+    names += [f"{m}_equivalent_level_dB_re_1um" for m in result.equivalent_level]
+    names += [f"{m}_filter_effect_dB" for m in result.filter_effect]
+    names += list(extra)
+    columns = [result.centres, result.wavelength, result.input_level, result.centre_level]
+    columns += list(result.equivalent_level.values()) + list(result.filter_effect.values())
+    columns += list(extra.values())
+    comments = [*header, *(f"{k}: {val}" for k, val in result.parameters.items())]
+    return _write_csv(path, names, columns, comments, digits=6, lineterminator="\n")
 
 
 def plot(

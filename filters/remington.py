@@ -95,12 +95,6 @@ _MAX_DS = 0.5
 _MAX_NODES = 4_000_000  # nodes evaluated at once (memory ~ 100 MB of temporaries)
 
 
-def _check_scene(scene) -> Scene:
-    if not isinstance(scene, Scene):
-        raise TypeError(f"scene must be a filters.Scene, got {type(scene).__name__}")
-    return scene
-
-
 def _acosh1p(e: np.ndarray) -> np.ndarray:
     """acosh(1 + e), accurate for small e >= 0."""
     return np.log1p(e + np.sqrt(e * (2.0 + e)))
@@ -223,7 +217,7 @@ def transfer(scene: Scene, wavelength: ArrayLike, *, alpha: float = DEFAULT_ALPH
     >>> round(float(transfer(s, 2 * s.semi_length)), 4)     # f_ND = 1
     0.1796
     """
-    scene = _check_scene(scene)
+    scene = v.scene(scene)
     alpha = _check_alpha(alpha)
     lam = v.finite_array("wavelength", wavelength, ndim=None)
     if np.any(lam <= 0):
@@ -317,7 +311,7 @@ def apply(
     >>> round(float(q[0]), 6) == round(float(transfer(s, lam)), 6)
     True
     """
-    scene = _check_scene(scene)
+    scene = v.scene(scene)
     alpha = _check_alpha(alpha)
     x, r, dx = _check_r(x, r)
     extension = _check_extension(extension)
@@ -432,7 +426,7 @@ def equivalent_roughness(
     >>> bool(np.allclose(q, 5e-6, rtol=1e-12, atol=0))
     True
     """
-    scene = _check_scene(scene)
+    scene = v.scene(scene)
     alpha = _check_alpha(alpha)
     x, r_all, dx = _check_r(x, r)
     line = _line(r_all, lateral)
@@ -495,7 +489,7 @@ def blocked_force(
     >>> bool(np.allclose(F, 50e3, rtol=1e-12, atol=0))
     True
     """
-    scene = _check_scene(scene)
+    scene = v.scene(scene)
     q = equivalent_roughness(
         scene, x, r, positions=positions, lateral=lateral, alpha=alpha, extension=extension
     )

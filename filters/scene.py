@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
@@ -154,20 +155,31 @@ class Scene:
 
     def with_load(self, load: float) -> Scene:
         """The same geometry and materials at another nominal load [N]."""
-        return Scene(
-            wheel_radius=self.wheel_radius,
-            rail_radius=self.rail_radius,
-            youngs_modulus=self.youngs_modulus,
-            poisson_ratio=self.poisson_ratio,
-            load=load,
-        )
+        return dataclasses.replace(self, load=load, approach=None)
 
     def with_approach(self, approach: float) -> Scene:
         """The same geometry and materials at another nominal approach [m]."""
-        return Scene(
-            wheel_radius=self.wheel_radius,
-            rail_radius=self.rail_radius,
-            youngs_modulus=self.youngs_modulus,
-            poisson_ratio=self.poisson_ratio,
-            approach=approach,
-        )
+        return dataclasses.replace(self, load=None, approach=approach)
+
+    def as_dict(self) -> dict[str, float]:
+        """The scene as a flat mapping, units in the keys (file headers and sidecars).
+
+        Radii [m], E [Pa], nu, the nominal load P0 [N] and approach delta0 [m], and the
+        Hertz semi-axes a, b [m].
+
+        Examples
+        --------
+        >>> d = Scene(load=50e3).as_dict()
+        >>> list(d)[:4], d["load_N"]
+        (['wheel_radius_m', 'rail_radius_m', 'youngs_modulus_Pa', 'poisson_ratio'], 50000.0)
+        """
+        return {
+            "wheel_radius_m": self.wheel_radius,
+            "rail_radius_m": self.rail_radius,
+            "youngs_modulus_Pa": self.youngs_modulus,
+            "poisson_ratio": self.poisson_ratio,
+            "load_N": self.load,
+            "approach_m": self.approach,
+            "semi_length_m": self.semi_length,
+            "semi_width_m": self.semi_width,
+        }

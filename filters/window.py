@@ -24,47 +24,11 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import _lines
 from . import _validate as v
 from .scene import Scene
 
 __all__ = ["transfer", "equivalent_roughness", "blocked_force"]
-
-
-def _check_scene(scene) -> Scene:
-    if not isinstance(scene, Scene):
-        raise TypeError(f"scene must be a filters.Scene, got {type(scene).__name__}")
-    return scene
-
-
-def _centre_line(r: np.ndarray, lateral) -> np.ndarray:
-    """The 1-D line of ``r`` nearest y = 0 (line models given several lateral lines)."""
-    if lateral is None:
-        return r
-    lat = v.finite_array("lateral", lateral)
-    if lat.size != r.shape[1]:
-        raise ValueError(
-            f"lateral must have one entry per column of r: got {lat.size} positions for "
-            f"r of shape {r.shape}"
-        )
-    return np.ascontiguousarray(r[:, int(np.argmin(np.abs(lat)))])
-
-
-def _prepare(scene, x, r, positions, lateral, half_window: float):
-    """Validate a profile call; return (x, r_line, dx, positions)."""
-    x, r, dx = v.profile(x, r, lateral=lateral)
-    r = _centre_line(r, lateral)
-    v.sampling(dx, scene.semi_length)
-    if positions is None:
-        tol = 1e-9 * max(1.0, abs(x[-1]))
-        keep = (x >= x[0] + half_window - tol) & (x <= x[-1] - half_window + tol)
-        positions = x[keep]
-        if positions.size == 0:
-            raise ValueError(
-                f"profile too short for the contact: length {x[-1] - x[0]:.4g} m, but the "
-                f"integration window needs {2 * half_window:.4g} m"
-            )
-    pos = v.positions(positions, x, half_window)
-    return x, r, dx, pos
 
 
 def transfer(scene: Scene, wavelength, *, signed: bool = False):
@@ -102,7 +66,7 @@ def transfer(scene: Scene, wavelength, *, signed: bool = False):
     >>> round(float(transfer(s, 4 * a)), 6), round(2 / 3.141592653589793, 6)
     (0.63662, 0.63662)
     """
-    scene = _check_scene(scene)
+    scene = v.scene(scene)
     lam = v.finite_array("wavelength", wavelength, ndim=None)
     if np.any(lam <= 0):
         bad = lam.ravel()[np.flatnonzero(lam.ravel() <= 0)[0]]
@@ -167,9 +131,9 @@ def equivalent_roughness(scene: Scene, x, r, *, positions=None, lateral=None) ->
     >>> round(float(q[0]) / 1e-5, 4), round(2 / np.pi, 4)
     (0.6366, 0.6366)
     """
-    scene = _check_scene(scene)
+    scene = v.scene(scene)
     a = scene.semi_length
-    x, r, dx, pos = _prepare(scene, x, r, positions, lateral, a)
+    x, r, dx, pos = _lines.prepare(scene, x, r, positions, lateral, a)
     # Cumulative integral of the linear interpolant at the samples; subtracting the mean
     # first keeps the running sum small (no cancellation on long profiles).
     mean = float(np.mean(r))

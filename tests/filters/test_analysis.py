@@ -25,7 +25,7 @@ def test_cosine_profile_puts_crest_and_trough_on_the_grid():
 @pytest.mark.parametrize("f_nd", [0.3, 0.8, 1.7])
 def test_window_cosine_filter_effect_is_eq_13(f_nd):
     """The window model's cosine filter effect shall equal seed Eq. 13 (within sampling, 1e-4)."""
-    h = analysis.cosine_filter_effect(S40, "window", [f_nd], amplitude=1e-6)
+    h = analysis.cosine_transfer(S40, "window", [f_nd], amplitude=1e-6)
     g = math.sin(math.pi * f_nd) / (math.pi * f_nd)
     assert_allclose(h[0], g, atol=1e-4, err_msg=f"f_ND={f_nd}")
 
@@ -82,9 +82,9 @@ def test_bad_inputs():
     with pytest.raises(ValueError, match="wavelength"):
         analysis.cosine_profile(S40, wavelength=-1.0, amplitude=1e-6)
     with pytest.raises(ValueError, match="exactly one"):
-        analysis.cosine_filter_effect(S40, "window", [1.0])
+        analysis.cosine_transfer(S40, "window", [1.0])
     with pytest.raises(ValueError, match="f_nd"):
-        analysis.cosine_filter_effect(S40, "window", [0.0], amplitude=1e-6)
+        analysis.cosine_transfer(S40, "window", [0.0], amplitude=1e-6)
     with pytest.raises(ValueError, match="unknown model"):
         analysis.cosine_response(S40, "nope", wavelength=0.01, amplitude=1e-6)
     with pytest.raises(ValueError, match="questions"):
