@@ -57,6 +57,7 @@ from .errors import ContactEdgeError, ConvergenceError
 from .scene import Scene
 
 __all__ = [
+    "Options",
     "ContactSolution",
     "SweepResult",
     "solve",
@@ -178,22 +179,63 @@ class SweepResult:
 
 
 # --------------------------------------------------------------------------- checks
+@dataclass(frozen=True)
+class Options:
+    """Keyword options of :func:`equivalent_roughness`, :func:`blocked_force` and :func:`sweep`.
+
+    Attributes
+    ----------
+    resolution : float, default 32
+        Cells per Hertz semi-axis, in [4, 512] (:data:`DEFAULT_RESOLUTION`).
+    window : float, default 1.25
+        Half-size of the grid in Hertz semi-axes, in [1.05, 24] (:data:`DEFAULT_WINDOW`;
+        grown automatically up to :data:`MAX_WINDOW`).
+    tol : float, default 1e-8
+        Relative residual tolerance of the conjugate gradient, in [1e-13, 1e-3].
+    max_iter : int, default 2000
+        Iterations allowed per position, >= 1.
+    workers : int or None, default None
+        Threads for :mod:`scipy.fft` (None: scipy's default).
+
+    Examples
+    --------
+    >>> Options(resolution=16).resolution
+    16.0
+    """
+
+    resolution: float = DEFAULT_RESOLUTION
+    window: float = DEFAULT_WINDOW
+    tol: float = 1e-8
+    max_iter: int = 2000
+    workers: int | None = None
+
+    def __post_init__(self) -> None:
+        res = v.in_range("resolution", self.resolution, 4.0, 512.0, closed=True)
+        win = v.in_range("window", self.window, 1.05, MAX_WINDOW, closed=True)
+        tol = v.positive("tol", self.tol)
+        if tol < MIN_TOL or tol > 1e-3:
+            raise ValueError(
+                f"tol must be in [{MIN_TOL:g}, 1e-3], got {tol!r}: below {MIN_TOL:g} the "
+                "residual is limited by rounding and cannot be met; above 1e-3 the answer "
+                "is not worth a reference solver"
+            )
+        it = self.max_iter
+        if isinstance(it, bool) or not isinstance(it, int | np.integer) or it < 1:
+            raise ValueError(f"max_iter must be an integer >= 1, got {it!r}")
+        w = self.workers
+        if w is not None and (isinstance(w, bool) or not isinstance(w, int | np.integer)):
+            raise TypeError(f"workers must be an integer or None, got {type(w).__name__}")
+        for name, value in (("resolution", res), ("window", win), ("tol", tol)):
+            object.__setattr__(self, name, value)
+        object.__setattr__(self, "max_iter", int(it))
+
+
 def _check_common(scene, mode, resolution, window, tol, max_iter) -> tuple[float, float, float]:
     v.scene(scene)
     if mode not in ("load", "approach"):
         raise ValueError(f"mode must be 'load' or 'approach', got {mode!r}")
-    res = v.in_range("resolution", resolution, 4.0, 512.0, closed=True)
-    win = v.in_range("window", window, 1.05, MAX_WINDOW, closed=True)
-    tol = v.positive("tol", tol)
-    if tol < MIN_TOL or tol > 1e-3:
-        raise ValueError(
-            f"tol must be in [{MIN_TOL:g}, 1e-3], got {tol!r}: below {MIN_TOL:g} the "
-            "residual is limited by rounding and cannot be met; above 1e-3 the answer "
-            "is not worth a reference solver"
-        )
-    if isinstance(max_iter, bool) or not isinstance(max_iter, int | np.integer) or max_iter < 1:
-        raise ValueError(f"max_iter must be an integer >= 1, got {max_iter!r}")
-    return res, win, tol
+    o = Options(resolution=resolution, window=window, tol=tol, max_iter=max_iter)
+    return o.resolution, o.window, o.tol
 
 
 def _shortest_wavelength(r: np.ndarray, dx: float, negligible: float) -> float:

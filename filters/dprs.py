@@ -87,6 +87,7 @@ from .errors import ContactEdgeError, ConvergenceError, ResolutionError
 from .scene import Scene
 
 __all__ = [
+    "Options",
     "WinklerBed",
     "bed",
     "DPRSResult",
@@ -102,6 +103,36 @@ __all__ = [
 DEFAULT_WINDOW = 1.5
 _WIDEN = 1.5
 _MAX_WIDEN = 4
+
+
+@dataclass(frozen=True)
+class Options:
+    """Keyword options of :func:`solve`, :func:`equivalent_roughness` and :func:`blocked_force`.
+
+    Attributes
+    ----------
+    window : float, default 1.5
+        Half-size of the integration area in Hertz semi-axes, >= 1.05
+        (:data:`DEFAULT_WINDOW`; widened automatically, :func:`solve`).
+    lateral_step : float or None, default None
+        Spring row spacing dy [m], > 0; None gives dy = dx b / a.
+
+    Examples
+    --------
+    >>> Options(lateral_step=2e-4)
+    Options(window=1.5, lateral_step=0.0002)
+    """
+
+    window: float = DEFAULT_WINDOW
+    lateral_step: float | None = None
+
+    def __post_init__(self) -> None:
+        window = v.positive("window", self.window)
+        if window < 1.05:
+            raise ValueError(f"window must be >= 1.05 (Hertz semi-axes), got {window!r}")
+        object.__setattr__(self, "window", window)
+        if self.lateral_step is not None:
+            object.__setattr__(self, "lateral_step", v.positive("lateral_step", self.lateral_step))
 
 
 @dataclass(frozen=True)
@@ -352,15 +383,14 @@ def solve(
     v.scene(scene)
     if mode not in ("load", "approach"):
         raise ValueError(f"mode must be 'load' or 'approach', got {mode!r}")
-    window = v.positive("window", window)
-    if window < 1.05:
-        raise ValueError(f"window must be >= 1.05 (Hertz semi-axes), got {window!r}")
+    opts = Options(window=window, lateral_step=lateral_step)
+    window = opts.window
     x, r, dx = v.profile(x, r, lateral=lateral)
     r2, lat = _check_lines(r, lateral)
     w = bed(scene)
     a, b = w.semi_length, w.semi_width
     v.sampling(dx, a)
-    dy = dx * b / a if lateral_step is None else v.positive("lateral_step", lateral_step)
+    dy = dx * b / a if opts.lateral_step is None else opts.lateral_step
     if 2.0 * b / dy < v.MIN_SAMPLES_PER_CONTACT:
         raise ResolutionError(
             f"lateral_step = {dy:.4g} m gives {2 * b / dy:.1f} spring rows per contact width "

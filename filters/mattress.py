@@ -53,6 +53,7 @@ from .scene import Scene
 
 __all__ = [
     "MAX_WINDOW",
+    "Options",
     "MattressParameters",
     "MattressResult",
     "parameters",
@@ -64,6 +65,28 @@ __all__ = [
 #: Largest integration half-window a'/a: a position whose window-end sample is in
 #: contact is solved again with its window doubled, up to this; beyond, ContactEdgeError.
 MAX_WINDOW = 20.0
+
+
+@dataclass(frozen=True)
+class Options:
+    """Keyword options of :func:`solve`, :func:`equivalent_roughness` and :func:`blocked_force`.
+
+    Attributes
+    ----------
+    window : float, default 1.5
+        Integration half-window factor a'/a, 1 < window < 20 (:data:`MAX_WINDOW`).
+
+    Examples
+    --------
+    >>> Options(window=2).window
+    2.0
+    """
+
+    window: float = 1.5
+
+    def __post_init__(self) -> None:
+        w = v.in_range("window", self.window, 1.0, MAX_WINDOW, closed=False)
+        object.__setattr__(self, "window", w)
 
 
 @dataclass(frozen=True)
@@ -246,7 +269,7 @@ def _solve(scene, x, r, positions, lateral, mode, window, *, extents: bool) -> M
         raise TypeError(f"mode must be a str ('load' or 'approach'), got {type(mode).__name__}")
     if mode not in ("load", "approach"):
         raise ValueError(f"mode must be 'load' or 'approach', got {mode!r}")
-    window = v.in_range("window", window, 1.0, MAX_WINDOW, closed=False)
+    window = Options(window=window).window
     x, r, dx, pos = _lines.prepare(
         scene, x, r, positions, lateral, window * scene.semi_length, note=f" (window = {window:g})"
     )

@@ -47,11 +47,12 @@ import numpy as np
 from . import _validate as v
 from . import bands
 from ._io import write_csv as _write_csv
-from .models import MODELS, get_model
+from .models import get_model, info, names
 from .scene import STEEL_E, STEEL_NU, Scene
 
 __all__ = [
     "DEFAULT_MODELS",
+    "PROFILE_MAX_COST",
     "MeasuredResult",
     "combine_levels",
     "combine_profiles",
@@ -62,9 +63,13 @@ __all__ = [
     "cli_main",
 ]
 
-#: Every contact model of :mod:`filters` (the FE reference is far too slow for profiles).
-DEFAULT_MODELS: tuple[str, ...] = tuple(m for m in MODELS if m != "fem")
-_LINE_MODELS = ("window", "mattress", "remington")
+#: Largest typical cost per wheel position [s] of a model run by default on a measured
+#: profile (a few thousand positions per line: minutes at most; the FE reference, about
+#: 30 s per position, is left out).
+PROFILE_MAX_COST = 0.1
+
+#: The registered models cheap enough for measured profiles (:data:`PROFILE_MAX_COST`).
+DEFAULT_MODELS: tuple[str, ...] = names(max_cost=PROFILE_MAX_COST)
 
 
 def combine_levels(*levels) -> np.ndarray:
@@ -286,8 +291,7 @@ def run_models(
     v.scene(scene)
     x, r, dx = v.profile(x, r, lateral=lateral)
     for m in models:
-        if m not in MODELS:
-            raise ValueError(f"unknown model {m!r}; choose from {sorted(MODELS)}")
+        info(m)  # ValueError naming the registered models
     if (
         isinstance(boussinesq_step, bool)
         or not isinstance(boussinesq_step, int)
@@ -341,7 +345,7 @@ def run_models(
         t0 = time.perf_counter()
         step = step_b if name == "boussinesq" else 1
         p = pos[::step]
-        if name in _LINE_MODELS or lat is None:
+        if info(name).lines == "one" or lat is None:
             q = mod.equivalent_roughness(
                 scene, x, np.ascontiguousarray(lines[:, centre]), positions=p
             )

@@ -19,7 +19,24 @@ asperity), 1-D for line roughness or 2-D ``(len(x), len(lateral))`` for several 
 lines at ``lateral`` [m]. Line models given several lines use the line nearest
 y = 0. ``positions=None`` means every sample of ``x`` far enough from the ends.
 
-Linear models also offer ``transfer(scene, wavelength, ...) -> |H|``.
+Linear models also offer ``transfer(scene, wavelength, ...) -> |H|``. Models that can run
+in the time-domain interaction (:mod:`filters.interaction`; tag ``time_domain``) also offer
+``time_domain_law(scene, x, r, *, half_window) -> filters._time_domain.TimeDomainLaw``, the
+compiled force law F(x_c, delta) evaluated at every time step.
+
+Loss of contact (the blocked force where the roughness leaves the wheel at delta0 out of
+contact) is not yet the same for every model (issue 15 will unify it); today:
+
+============  ==========================================================================
+window        F = P0 + K q, negative (tension) where q < -P0/K: the window allows tension
+remington     F = P0 + K q, negative as the window's (a linear filter)
+mattress      exactly 0 N
+dprs          exactly 0 N
+boussinesq    0 N (the conjugate gradient returns an empty contact)
+fem           raises :class:`filters.errors.ContactLostError`
+============  ==========================================================================
+
+``validation/test_contract.py`` checks every registered model against this contract.
 
 The registry maps a model name to a :class:`ModelInfo`: the module path and the tags
 (fast, lines, reference, linear, cost) that validation, the report and the command line
@@ -116,6 +133,9 @@ class ModelInfo:
         Typical wall time per wheel position [s] on a 2-core machine at the default
         options; orders the models for "the cheapest adequate model" and sizes the time
         estimates of long runs.
+    time_domain : bool, default False
+        Offers ``time_domain_law`` (module docstring): usable as the contact law of the
+        time-domain interaction and as its quasi-static prefilter.
     """
 
     name: str
@@ -126,6 +146,7 @@ class ModelInfo:
     reference: bool
     linear: bool
     cost: float
+    time_domain: bool = False
 
     def __post_init__(self) -> None:
         if self.lines not in ("one", "several"):
@@ -156,8 +177,12 @@ def register(entry: ModelInfo) -> ModelInfo:
 
 
 for _entry in (
-    ModelInfo("window", "filters.window", "rectangular window", True, "one", False, True, 1e-6),
-    ModelInfo("mattress", "filters.mattress", "2-D mattress", True, "one", False, False, 1e-5),
+    ModelInfo(
+        "window", "filters.window", "rectangular window", True, "one", False, True, 1e-6, True
+    ),
+    ModelInfo(
+        "mattress", "filters.mattress", "2-D mattress", True, "one", False, False, 1e-5, True
+    ),
     ModelInfo("remington", "filters.remington", "Remington", True, "one", False, True, 2e-6),
     ModelInfo("dprs", "filters.dprs", "3-D DPRS", False, "several", False, False, 1e-3),
     ModelInfo(
@@ -189,8 +214,21 @@ def names(
     lines: str | None = None,
     reference: bool | None = None,
     linear: bool | None = None,
+    time_domain: bool | None = None,
+    max_cost: float | None = None,
 ) -> tuple[str, ...]:
-    """Registered model names with the given tags (None: any), in registration order."""
+    """Registered model names with the given tags (None: any), in registration order.
+
+    ``max_cost`` [s] keeps the models whose typical cost per wheel position is at most
+    that.
+
+    Examples
+    --------
+    >>> names(lines="one")
+    ('window', 'mattress', 'remington')
+    >>> names(time_domain=True)
+    ('window', 'mattress')
+    """
     sel = [
         m
         for m in MODELS.values()
@@ -198,6 +236,8 @@ def names(
         and (lines is None or m.lines == lines)
         and (reference is None or m.reference == reference)
         and (linear is None or m.linear == linear)
+        and (time_domain is None or m.time_domain == time_domain)
+        and (max_cost is None or m.cost <= max_cost)
     ]
     return tuple(m.name for m in sel)
 

@@ -68,6 +68,7 @@ noise, I: Theoretical analysis", J. Acoust. Soc. Am. 81 (1987) 1805-1823.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -80,6 +81,7 @@ from .scene import Scene
 
 __all__ = [
     "DEFAULT_ALPHA",
+    "Options",
     "transfer",
     "transfer_ka",
     "apply",
@@ -352,6 +354,31 @@ def _check_extension(extension) -> str:
     if extension not in _EXTENSIONS:
         raise ValueError(f"extension must be one of {_EXTENSIONS}, got {extension!r}")
     return extension
+
+
+@dataclass(frozen=True)
+class Options:
+    """Keyword options of :func:`equivalent_roughness` and :func:`blocked_force`.
+
+    Attributes
+    ----------
+    alpha : float, default 0.1
+        Lateral decorrelation parameter, > 0 (:data:`DEFAULT_ALPHA`, seed Fig. 3).
+    extension : {"edge", "zero", "periodic"}, default "edge"
+        How the profile is continued beyond its ends (:func:`apply`).
+
+    Examples
+    --------
+    >>> Options(alpha=1)
+    Options(alpha=1.0, extension='edge')
+    """
+
+    alpha: float = DEFAULT_ALPHA
+    extension: str = "edge"
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "alpha", _check_alpha(self.alpha))
+        _check_extension(self.extension)
 
 
 def _line(r: np.ndarray, lateral) -> np.ndarray:

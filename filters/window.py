@@ -22,13 +22,29 @@ References
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from . import _lines
 from . import _validate as v
 from .scene import Scene
 
-__all__ = ["transfer", "equivalent_roughness", "blocked_force"]
+__all__ = ["Options", "transfer", "equivalent_roughness", "blocked_force"]
+
+
+@dataclass(frozen=True)
+class Options:
+    """Keyword options of :func:`equivalent_roughness` and :func:`blocked_force`: none.
+
+    The window has no parameter beyond the scene (its length is the Hertz 2a); the
+    record exists so that every model answers :func:`filters.models.options` alike.
+
+    Examples
+    --------
+    >>> Options()
+    Options()
+    """
 
 
 def transfer(scene: Scene, wavelength, *, signed: bool = False):
