@@ -1,36 +1,64 @@
-"""Command line: ``contact-filters``.
+"""The filters layer's commands of ``contact-filters``: ``filter``, ``measured``, ``interaction``.
+
+The application (:func:`reports.cli.main`) assembles the command line: each layer
+registers the commands it owns on the application's sub-parsers, this one through
+:func:`register`. Plotting belongs to the reports layer, so the commands here compute and
+write CSV files and draw their PNG through callbacks the application passes in (none: no
+PNG). Shared pieces for the other layers' commands: :func:`add_scene_arguments`,
+:func:`scene_from_args`, :func:`model_list`, :func:`guarded`.
 
 Sub-commands
 ------------
-demo         the seed's scenes through every fast model (CSV + PNG into --out)
 filter       one roughness profile (a measured file or a named shape) through chosen models
 measured     several measured lines (one file per lateral position) through every model
 interaction  time-domain wheel/rail interaction with the contact filter at every step
-reference    generate or check the stored reference data (validation/reference/)
-report       the HTML report with renders, built from the stored data
-
-Run ``contact-filters <command> --help`` for the options of each.
 """
 
 from __future__ import annotations
 
 import argparse
+import functools
 import sys
-import time
-from collections.abc import Sequence
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 
+from . import measured
 from ._io import scene_comment as _scene_comment
 from ._io import write_csv as _write_csv
-from .models import FAST_MODELS, MODELS
+from .models import info, names
 from .scene import STEEL_E, STEEL_NU, Scene
 
-__all__ = ["main", "build_parser"]
+__all__ = [
+    "register",
+    "add_scene_arguments",
+    "scene_from_args",
+    "model_list",
+    "guarded",
+]
 
 
-def _add_scene_args(p: argparse.ArgumentParser, *, default_load: float | None = 50e3) -> None:
+def guarded(handler: Callable[[argparse.Namespace], int]) -> Callable[[argparse.Namespace], int]:
+    """``handler`` with bad values reported as ``contact-filters: error: ...``, exit code 2.
+
+    ValueError and TypeError (a bad scene value, an unknown model, ...) become one line on
+    stderr instead of a traceback.
+    """
+
+    @functools.wraps(handler)
+    def run(args: argparse.Namespace) -> int:
+        try:
+            return handler(args)
+        except (ValueError, TypeError) as exc:
+            print(f"contact-filters: error: {exc}", file=sys.stderr)
+            return 2
+
+    return run
+
+
+def add_scene_arguments(p: argparse.ArgumentParser, *, default_load: float | None = 50e3) -> None:
+    """Add the scene options (radii, E, nu, --load | --approach) to parser ``p``."""
     g = p.add_argument_group("scene (SI units)")
     g.add_argument(
         "--wheel-radius",
@@ -76,7 +104,8 @@ def _add_scene_args(p: argparse.ArgumentParser, *, default_load: float | None = 
     p.set_defaults(_default_load=default_load)
 
 
-def _scene(args: argparse.Namespace) -> Scene:
+def scene_from_args(args: argparse.Namespace) -> Scene:
+    """The :class:`Scene` of options added by :func:`add_scene_arguments`."""
     kw = dict(
         wheel_radius=args.wheel_radius,
         rail_radius=args.rail_radius,
@@ -88,43 +117,45 @@ def _scene(args: argparse.Namespace) -> Scene:
     return Scene(**kw, load=args.load if args.load is not None else args._default_load)
 
 
-def _models(text: str) -> list[str]:
-    names = [t.strip() for t in text.split(",") if t.strip()]
-    for n in names:
-        if n not in MODELS:
-            raise argparse.ArgumentTypeError(f"unknown model {n!r}; choose from {sorted(MODELS)}")
-    return names
+def model_list(text: str) -> list[str]:
+    """argparse type of ``--models``: comma-separated registered model names."""
+    chosen = [t.strip() for t in text.split(",") if t.strip()]
+    for n in chosen:
+        try:
+            info(n)
+        except ValueError as exc:
+            raise argparse.ArgumentTypeError(str(exc)) from None
+    return chosen
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The ``contact-filters`` argument parser."""
-    p = argparse.ArgumentParser(
-        prog="contact-filters",
-        description=(
-            "Wheel/rail contact filters for rolling-noise prediction: equivalent roughness at "
-            "constant load, blocked force at imposed approach and one-third-octave filter "
-            "effects from the window, 2-D mattress, Remington (and, where installed, "
-            "Boussinesq, 3-D DPRS and finite-element) models. All quantities in SI units."
-        ),
-        epilog="Example: contact-filters filter --shape dipped --load 50e3 --out out/dipped",
-    )
-    sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
+def register(
+    subparsers,
+    *,
+    plot_filter_effect: Callable | None = None,
+    plot_measured: Callable | None = None,
+    plot_interaction: Callable | None = None,
+) -> None:
+    """Add ``filter``, ``measured`` and ``interaction`` to the application's sub-parsers.
 
-    d = sub.add_parser(
-        "demo",
-        help="the seed's scenes through every fast model (CSV + PNG)",
-        description="Reproduce the seed's Figs 2, 5, 6 and 8 with the fast "
-        "models and write CSV tables and PNG plots to --out.",
-    )
-    d.add_argument("--out", type=Path, default=Path("out/demo"), help="output folder")
-    d.add_argument(
-        "--models",
-        type=_models,
-        default=list(FAST_MODELS),
-        help=f"comma-separated models (default {','.join(FAST_MODELS)})",
-    )
+    Each command stores its handler as ``args._run`` (called with the parsed namespace,
+    returns the exit code).
 
-    f = sub.add_parser(
+    Parameters
+    ----------
+    subparsers
+        The application's ``ArgumentParser.add_subparsers()`` action.
+    plot_filter_effect : callable or None
+        ``plot_filter_effect(path, runs, *, axis, title)``: the ``filter`` command's
+        filter-effect PNG from its :class:`filters.analysis.ProfileRun` list.
+    plot_measured : callable or None
+        ``plot_measured(result, path, *, combined)``: the ``measured`` command's PNG of
+        its :class:`filters.measured.MeasuredResult`.
+    plot_interaction : callable or None
+        ``plot_interaction(result, path, *, spectra)``: the ``interaction`` command's PNG.
+        None for any of them: that command writes its CSV files only.
+    """
+    fast = names(fast=True)
+    f = subparsers.add_parser(
         "filter",
         help="filter one roughness profile",
         description=(
@@ -174,9 +205,9 @@ def build_parser() -> argparse.ArgumentParser:
     f.add_argument("--dx", type=float, default=None, help="sampling of a generated profile [m]")
     f.add_argument(
         "--models",
-        type=_models,
-        default=list(FAST_MODELS),
-        help=f"comma-separated models (default {','.join(FAST_MODELS)})",
+        type=model_list,
+        default=list(fast),
+        help=f"comma-separated models (default {','.join(fast)})",
     )
     f.add_argument(
         "--axis",
@@ -199,56 +230,18 @@ def build_parser() -> argparse.ArgumentParser:
         "the undisturbed rail level the blocked force needs)",
     )
     f.add_argument("--out", type=Path, default=Path("out/filter"), help="output folder")
-    _add_scene_args(f)
-    _add_scene_args(d, default_load=50e3)
+    add_scene_arguments(f)
+    f.set_defaults(_run=guarded(functools.partial(_cmd_filter, plot=plot_filter_effect)))
+    _add_measured(subparsers, plot_measured)
+    from .interaction import cli as interaction_cli
 
-    ref = sub.add_parser(
-        "reference",
-        help="generate or check the stored reference data",
-        description=(
-            "Generate the reference data of validation/reference/ (offline; FE cases take "
-            "hours) or check the stored files against their schema and checksums. An "
-            "interrupted generation resumes where it stopped."
-        ),
-    )
-    ref_sub = ref.add_subparsers(dest="action", required=False, metavar="ACTION")
-    gen = ref_sub.add_parser("generate", help="compute and store reference cases")
-    gen.add_argument(
-        "--case", action="append", default=None, help="case name (repeatable; default: every case)"
-    )
-    gen.add_argument(
-        "--model",
-        action="append",
-        default=None,
-        help="model name (repeatable; default: boussinesq and fem)",
-    )
-    gen.add_argument(
-        "--level",
-        "--resolution",
-        dest="level",
-        action="append",
-        default=None,
-        help="accuracy level, e.g. fine or coarse (repeatable; default: all levels of the model)",
-    )
-    gen.add_argument(
-        "--directory", type=Path, default=None, help="output folder (default validation/reference)"
-    )
-    chk = ref_sub.add_parser("check", help="verify stored files (schema, checksum)")
-    chk.add_argument("--directory", type=Path, default=None)
-    ref.add_argument("--check", action="store_true", help="same as 'reference check'")
-
-    # sub-commands with their own parsers (delegated in main())
-    sub.add_parser(
-        "measured",
-        add_help=False,
-        help="several measured line files through every model (see measured --help)",
-    )
-    sub.add_parser(
+    i = subparsers.add_parser(
         "interaction",
-        add_help=False,
         help="time-domain wheel/rail interaction (see interaction --help)",
+        description=interaction_cli.DESCRIPTION,
     )
-    return p
+    interaction_cli.add_arguments(i)
+    i.set_defaults(_run=functools.partial(interaction_cli.run, plot=plot_interaction))
 
 
 def _profile_from_args(
@@ -298,10 +291,10 @@ def _profile_from_args(
     return x, r, f"random roughness, spectrum {args.spectrum}, seed {args.seed}"
 
 
-def _cmd_filter(args: argparse.Namespace) -> int:
+def _cmd_filter(args: argparse.Namespace, *, plot=None) -> int:
     from . import analysis
 
-    scene = _scene(args)
+    scene = scene_from_args(args)
     x, r, label = _profile_from_args(args, scene)
     print(
         f"contact-filters: {label}: {x.size} samples, dx = {x[1] - x[0]:.4g} m; "
@@ -346,17 +339,16 @@ def _cmd_filter(args: argparse.Namespace) -> int:
         comments
         + ["filter effect: band level of q minus band level of r (one-third octaves, base 10)"],
     )
-    from reports import figures
-
-    figures.plot_filter_effect(out / "filter_effect.png", runs, axis=args.axis, title=label)
+    if plot is not None:
+        plot(out / "filter_effect.png", runs, axis=args.axis, title=label)
     for run in runs:
         print(
             f"  {run.model:10s} {run.positions.size} positions in {run.seconds:.3g} s",
             file=sys.stderr,
         )
+    png = ", filter_effect.png" if plot is not None else ""
     print(
-        f"contact-filters: wrote {out}/profile_results.csv, filter_effect.csv, filter_effect.png",
-        file=sys.stderr,
+        f"contact-filters: wrote {out}/profile_results.csv, filter_effect.csv{png}", file=sys.stderr
     )
     return 0
 
@@ -367,81 +359,192 @@ def _progress(iterable, **kw):
     return tqdm(iterable, file=sys.stderr, leave=False, **kw)
 
 
-def _cmd_demo(args: argparse.Namespace) -> int:
-    from . import demo
-
-    scene = _scene(args)
-    t0 = time.perf_counter()
-    written = demo.run_demo(args.out, models=args.models, scene=scene)
-    print(
-        f"contact-filters: demo finished in {time.perf_counter() - t0:.1f} s; wrote:",
-        file=sys.stderr,
-    )
-    for pth in written:
-        print(f"  {pth}", file=sys.stderr)
-    return 0
-
-
-def _cmd_reference(args: argparse.Namespace) -> int:
-    from validation import cases, store
-
-    directory = args.directory or store.REFERENCE_DIR
-    if args.action == "check":
-        schemas = {}
-        for stem in sorted(p.stem for p in Path(directory).glob("*.json")):
-            case = stem.split("__")[0]
-            if case in cases.CASES:
-                schemas[stem] = cases.schema(case)
-        problems = store.check(directory=directory, schemas=schemas)
-        n = len(list(Path(directory).glob("*.json")))
-        for pr in problems:
-            print(f"contact-filters: {pr}", file=sys.stderr)
-        print(
-            f"contact-filters: checked {n} reference files: "
-            f"{'all sound' if not problems else f'{len(problems)} problem(s)'}",
-            file=sys.stderr,
-        )
-        return 0 if not problems else 1
-    names = args.case or list(cases.CASES)
-    models = args.model or ["boussinesq", "fem"]
-    for m in models:
-        levels = args.level or list(cases.LEVELS.get(m, {}))
-        for case in names:
-            for lv in levels:
-                path = cases.generate(case, m, lv, directory=directory)
-                print(f"contact-filters: wrote {path}", file=sys.stderr)
-    return 0
-
-
-def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point of ``contact-filters``; returns the process exit code."""
-    argv = list(sys.argv[1:] if argv is None else argv)
-    if argv and argv[0] == "interaction":
-        from .interaction.cli import cli_main
-
-        return cli_main(argv[1:])
-    if argv and argv[0] == "measured":
-        from .measured import cli_main
-
-        return cli_main(argv[1:])
-    if argv and argv[0] == "report":
-        from reports.cli import cli_main
-
-        return cli_main(argv[1:])
-    parser = build_parser()
-    args = parser.parse_args(argv)
-    if args.command == "reference" and args.action is None:
-        if not args.check:
-            parser.error("reference needs an action: generate or check (or --check)")
-        args.action = "check"
-        args.directory = None
-    handlers = {"demo": _cmd_demo, "filter": _cmd_filter, "reference": _cmd_reference}
+def _floats(text: str) -> list[float]:
     try:
-        return handlers[args.command](args)
-    except (ValueError, TypeError) as exc:
-        print(f"contact-filters: error: {exc}", file=sys.stderr)
+        return [float(t) for t in text.replace(";", ",").split(",") if t.strip()]
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected comma-separated numbers, got {text!r}"
+        ) from None
+
+
+def _add_measured(sub, plot) -> None:
+    p = sub.add_parser(
+        "measured",
+        help="several measured line files through every model (see measured --help)",
+        description=(
+            "Run the contact models on measured roughness lines (one file per lateral "
+            "position) and write one-third-octave levels, filter effects and a plot against "
+            "the EN ISO 3095 limit. Optionally combine with rail roughness."
+        ),
+        epilog=(
+            "Example: %(prog)s line_m8.txt line_0.txt line_p8.txt --lateral=-8,0,8 "
+            "--lateral-unit mm --distance-unit mm --displacement-unit um --speed-kmh 100 "
+            "--out results/"
+        ),
+    )
+    p.add_argument(
+        "files",
+        nargs="+",
+        help="measured wheel (or rail) roughness lines, "
+        "distance vs displacement, one file per lateral position",
+    )
+    p.add_argument(
+        "--lateral",
+        type=_floats,
+        default=None,
+        help="lateral position of each file (comma list, wheel centre = 0); "
+        "required for more than one file",
+    )
+    p.add_argument(
+        "--lateral-unit", default="mm", choices=("m", "mm"), help="unit of --lateral (default mm)"
+    )
+    p.add_argument("--distance-unit", required=True, help="distance unit of the files (m, mm)")
+    p.add_argument(
+        "--displacement-unit", required=True, help="displacement unit of the files (m, mm, um)"
+    )
+    p.add_argument(
+        "--resample",
+        action="store_true",
+        help="resample lines onto a common uniform grid (their overlap)",
+    )
+    p.add_argument(
+        "--rail",
+        nargs="+",
+        default=None,
+        metavar="FILE",
+        help="rail roughness line file(s) to combine with the wheel (same units)",
+    )
+    p.add_argument(
+        "--rail-lateral",
+        type=_floats,
+        default=None,
+        help="lateral positions of the --rail files (as --lateral)",
+    )
+    g = p.add_argument_group("scene (SI units)")
+    g.add_argument("--wheel-radius", type=float, default=0.46, help="wheel radius R [m]")
+    g.add_argument("--rail-radius", type=float, default=0.46, help="rail transverse radius [m]")
+    g.add_argument("--youngs-modulus", type=float, default=STEEL_E, help="E [Pa]")
+    g.add_argument("--poisson-ratio", type=float, default=STEEL_NU, help="nu")
+    m = g.add_mutually_exclusive_group()
+    m.add_argument("--load", type=float, default=None, help="nominal load P0 [N] (default 50e3)")
+    m.add_argument("--approach", type=float, default=None, help="nominal approach [m]")
+    p.add_argument(
+        "--models",
+        default=",".join(measured.DEFAULT_MODELS),
+        help=f"comma list of models (default {','.join(measured.DEFAULT_MODELS)})",
+    )
+    p.add_argument(
+        "--speed-kmh",
+        type=float,
+        default=None,
+        help="train speed [km/h]: bands centred in frequency f = V/wavelength "
+        "instead of wavelength (the table keeps a wavelength column)",
+    )
+    p.add_argument(
+        "--margin",
+        type=float,
+        default=None,
+        metavar="M",
+        help="skip this length at each profile end [m] (default 4 a)",
+    )
+    p.add_argument(
+        "--boussinesq-step",
+        type=int,
+        default=4,
+        help="evaluate Boussinesq every N positions (default 4)",
+    )
+    p.add_argument("--out", default="measured_out", help="output folder (default measured_out)")
+    p.set_defaults(_run=functools.partial(_cmd_measured, plot=plot), _default_load=50e3)
+
+
+def _cmd_measured(args: argparse.Namespace, *, plot=None) -> int:
+    """``measured``: writes ``<out>/measured_bands.csv`` (and ``measured_bands.png``)."""
+    from .measured import combine_levels, combine_profiles, run_models, write_csv
+    from .roughness import read_profiles
+
+    scale = 1e-3 if args.lateral_unit == "mm" else 1.0
+    models = [t.strip() for t in args.models.split(",") if t.strip()]
+    try:
+        scene = scene_from_args(args)
+
+        def read(files, lateral):
+            if lateral is None:
+                if len(files) > 1:
+                    raise ValueError("--lateral is required with more than one file")
+                lateral = [0.0]
+            y = np.asarray(lateral) * scale
+            x, r = read_profiles(
+                files,
+                lateral=y,
+                distance_unit=args.distance_unit,
+                displacement_unit=args.displacement_unit,
+                resample=args.resample,
+            )
+            return x, (r[:, 0] if r.shape[1] == 1 else r), (None if r.shape[1] == 1 else y)
+
+        x, r, y = read(args.files, args.lateral)
+        speed = None if args.speed_kmh is None else args.speed_kmh / 3.6
+        res = run_models(
+            scene,
+            x,
+            r,
+            lateral=y,
+            models=models,
+            speed=speed,
+            margin=args.margin,
+            boussinesq_step=args.boussinesq_step,
+            progress=True,
+        )
+        extra, combined = {}, None
+        if args.rail:
+            xr, rr, yr = read(args.rail, args.rail_lateral)
+            rail = run_models(scene, xr, rr, lateral=yr, models=[], speed=speed, margin=args.margin)
+            if rail.centres.size == res.centres.size and np.allclose(rail.centres, res.centres):
+                combined = combine_levels(res.input_level, rail.input_level)
+            else:
+                common, iw, ir = np.intersect1d(
+                    np.round(res.centres, 12), np.round(rail.centres, 12), return_indices=True
+                )
+                combined = np.full(res.centres.size, np.nan)
+                combined[iw] = combine_levels(res.input_level[iw], rail.input_level[ir])
+            extra["rail_level_dB_re_1um"] = np.interp(
+                res.centres, rail.centres, rail.input_level, left=np.nan, right=np.nan
+            )
+            extra["combined_energy_sum_dB_re_1um"] = combined
+            try:
+                xs, rs = combine_profiles(x, r, xr, rr)
+            except ValueError as exc:
+                print(f"note: no sample-by-sample sum ({exc})", file=sys.stderr)
+            else:
+                lines = rs if rs.ndim == 2 else rs[:, None]
+                summed = run_models(
+                    scene,
+                    xs,
+                    rs if lines.shape[1] > 1 else lines[:, 0],
+                    lateral=y if lines.shape[1] > 1 else None,
+                    models=[],
+                    speed=speed,
+                    margin=args.margin,
+                )
+                extra["combined_profile_sum_dB_re_1um"] = np.interp(
+                    res.centres, summed.centres, summed.input_level, left=np.nan, right=np.nan
+                )
+        out = Path(args.out)
+        out.mkdir(parents=True, exist_ok=True)
+        path = write_csv(
+            res,
+            out / "measured_bands.csv",
+            extra=extra,
+            header=[
+                f"files: {' '.join(args.files)}",
+                f"rail: {' '.join(args.rail) if args.rail else 'none'}",
+            ],
+        )
+        if plot is not None:
+            plot(res, out / "measured_bands.png", combined=combined)
+    except (ValueError, TypeError, OSError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
         return 2
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())
+    print(f"wrote {path}" + (f" and {out / 'measured_bands.png'}" if plot is not None else ""))
+    return 0

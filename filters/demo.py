@@ -1,6 +1,7 @@
 """The README's main job on embedded defaults: the seed's scenes through the fast models.
 
-Writes CSV tables (units in the column names) and PNG plots:
+Writes CSV tables (units in the column names); the ``demo`` command of the application
+(:mod:`reports.demo`) draws a PNG plot beside each table but the Fig. 8 profile:
 
 - ``fig5_load_vs_amplitude``: blocked force on crest and trough against cosine amplitude,
   wavelength 3a, nominal approach 40 um (seed Fig. 5);
@@ -25,7 +26,7 @@ from ._io import scene_comment as _scene_comment
 from ._io import write_csv as _write_csv
 from .scene import Scene
 
-__all__ = ["run_demo"]
+__all__ = ["write_tables"]
 
 
 def _bar(total: int, desc: str):
@@ -34,8 +35,8 @@ def _bar(total: int, desc: str):
     return tqdm(total=total, desc=desc, file=sys.stderr, leave=False)
 
 
-def run_demo(out: Path, *, models: Sequence[str], scene: Scene | None = None) -> list[Path]:
-    """Run the demo cases and return the files written.
+def write_tables(out: Path, *, models: Sequence[str], scene: Scene | None = None) -> list[Path]:
+    """Run the demo cases and write their CSV tables; return the files written.
 
     Parameters
     ----------
@@ -47,8 +48,6 @@ def run_demo(out: Path, *, models: Sequence[str], scene: Scene | None = None) ->
         Geometry, materials and load; default ``Scene(load=50e3)`` (seed Fig. 2). The cosine
         cases use the same geometry at the seed's nominal approach of 40 um.
     """
-    from reports import figures
-
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     scene = scene or Scene(load=50e3)
@@ -77,7 +76,7 @@ def run_demo(out: Path, *, models: Sequence[str], scene: Scene | None = None) ->
             f"cosine wavelength 3a = {lam:.6g} m, blocked force at the nominal approach",
         ],
     )
-    written += [p, figures.plot_load_vs_amplitude(p.with_suffix(".png"), p)]
+    written.append(p)
 
     # --- Fig. 6 -------------------------------------------------------------------------
     for cr in (10.0, 1.0, 0.3):
@@ -104,15 +103,7 @@ def run_demo(out: Path, *, models: Sequence[str], scene: Scene | None = None) ->
                 "averaged over each one-third-octave band of f_ND",
             ],
         )
-        written += [
-            p,
-            figures.plot_band_curves(
-                p.with_suffix(".png"),
-                p,
-                xlabel="f_ND = 2a/lambda",
-                title=f"Cosine filter effect, CR = {cr:g}",
-            ),
-        ]
+        written.append(p)
 
     # --- Fig. 8 -------------------------------------------------------------------------
     a = scene.semi_length
@@ -144,12 +135,7 @@ def run_demo(out: Path, *, models: Sequence[str], scene: Scene | None = None) ->
         [runs[0].band_centres] + [run.filter_effect for run in runs],
         [_scene_comment(scene), "band level of q minus band level of r"],
     )
-    written += [
-        p,
-        figures.plot_band_curves(
-            p.with_suffix(".png"), p, xlabel="f_ND = 2a/lambda", title="Dipped joint filter effect"
-        ),
-    ]
+    written.append(p)
 
     # --- Fig. 2 -------------------------------------------------------------------------
     speed = 100 / 3.6
@@ -185,14 +171,5 @@ def run_demo(out: Path, *, models: Sequence[str], scene: Scene | None = None) ->
             "wheel_cast_iron_block roughness, 100 km/h; line models on one line",
         ],
     )
-    written += [
-        p,
-        figures.plot_band_curves(
-            p.with_suffix(".png"),
-            p,
-            xlabel="frequency [Hz]",
-            title="Random block-braked wheel, 100 km/h",
-            only_suffix="_mean_dB",
-        ),
-    ]
+    written.append(p)
     return written

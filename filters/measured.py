@@ -4,8 +4,9 @@ An engineer measures roughness on several parallel lines across the running band
 file per lateral position, EN 15610 style) and wants, in one-third-octave bands, the
 roughness level, the equivalent (contact-filtered) roughness of each model and the
 filter effect, plotted against the EN ISO 3095 limit; and the combined wheel plus rail
-roughness. This module holds that workflow as functions; :func:`cli_main` is its
-command line (mounted by :mod:`filters.cli`).
+roughness. This module holds that workflow as functions (numbers and the CSV table); its
+command line is ``contact-filters measured`` (:mod:`filters.cli`), whose plot comes from
+:func:`reports.profile_figures.plot_measured`.
 
 Conventions
 -----------
@@ -34,9 +35,7 @@ several lines); the seed, sections 2.4 and 2.5.
 
 from __future__ import annotations
 
-import argparse
 import math
-import sys
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -48,7 +47,7 @@ from . import _validate as v
 from . import bands
 from ._io import write_csv as _write_csv
 from .models import get_model, info, names
-from .scene import STEEL_E, STEEL_NU, Scene
+from .scene import Scene
 
 __all__ = [
     "DEFAULT_MODELS",
@@ -58,9 +57,6 @@ __all__ = [
     "combine_profiles",
     "run_models",
     "write_csv",
-    "plot",
-    "build_parser",
-    "cli_main",
 ]
 
 #: Largest typical cost per wheel position [s] of a model run by default on a measured
@@ -387,257 +383,3 @@ def write_csv(
     columns += list(extra.values())
     comments = [*header, *(f"{k}: {val}" for k, val in result.parameters.items())]
     return _write_csv(path, names, columns, comments, digits=6, lineterminator="\n")
-
-
-def plot(
-    result: MeasuredResult,
-    path=None,
-    *,
-    limit: str = "iso3095_2013_limit",
-    combined: np.ndarray | None = None,
-):
-    """Plot input, equivalent roughness levels and the limit spectrum against wavelength.
-
-    Parameters
-    ----------
-    result : MeasuredResult
-        From :func:`run_models`.
-    path : path-like or None
-        PNG to write.
-    limit : str, default "iso3095_2013_limit"
-        Spectrum of :func:`filters.roughness.load_spectrum` drawn as the limit.
-    combined : ndarray or None
-        Combined wheel plus rail level per band [dB re 1 um], drawn if given.
-
-    Returns
-    -------
-    matplotlib.figure.Figure
-    """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    from .roughness import load_spectrum
-
-    lam_lim, lev_lim = load_spectrum(limit)
-    fig, ax = plt.subplots(figsize=(7.5, 4.8), dpi=120)
-    xmm = result.wavelength * 1e3
-    ax.semilogx(xmm, result.input_level, "k-", lw=2, label="measured (energy mean of lines)")
-    if combined is not None:
-        ax.semilogx(xmm, combined, "k--", lw=1.5, label="wheel + rail (combined)")
-    for name, lq in result.equivalent_level.items():
-        ax.semilogx(xmm, lq, "-", lw=1.2, label=f"{name}: equivalent roughness")
-    ax.semilogx(lam_lim * 1e3, lev_lim, color="C3", lw=1.5, ls="-.", label=limit)
-    ax.set_xlim(xmm.max() * 1.2, xmm.min() / 1.2)  # long wavelengths left, as usual
-    ax.set_xlabel("wavelength [mm]")
-    ax.set_ylabel("roughness level [dB re 1 um]")
-    ax.grid(True, which="both", lw=0.3)
-    ax.legend(fontsize=7)
-    fig.tight_layout()
-    if path is not None:
-        fig.savefig(path)
-    return fig
-
-
-def _floats(text: str) -> list[float]:
-    try:
-        return [float(t) for t in text.replace(";", ",").split(",") if t.strip()]
-    except ValueError:
-        raise argparse.ArgumentTypeError(
-            f"expected comma-separated numbers, got {text!r}"
-        ) from None
-
-
-def build_parser(prog: str = "contact-filters measured") -> argparse.ArgumentParser:
-    """The argument parser of :func:`cli_main`."""
-    p = argparse.ArgumentParser(
-        prog=prog,
-        description=(
-            "Run the contact models on measured roughness lines (one file per lateral "
-            "position) and write one-third-octave levels, filter effects and a plot against "
-            "the EN ISO 3095 limit. Optionally combine with rail roughness."
-        ),
-        epilog=(
-            "Example: %(prog)s line_m8.txt line_0.txt line_p8.txt --lateral=-8,0,8 "
-            "--lateral-unit mm --distance-unit mm --displacement-unit um --speed-kmh 100 "
-            "--out results/"
-        ),
-    )
-    p.add_argument(
-        "files",
-        nargs="+",
-        help="measured wheel (or rail) roughness lines, "
-        "distance vs displacement, one file per lateral position",
-    )
-    p.add_argument(
-        "--lateral",
-        type=_floats,
-        default=None,
-        help="lateral position of each file (comma list, wheel centre = 0); "
-        "required for more than one file",
-    )
-    p.add_argument(
-        "--lateral-unit", default="mm", choices=("m", "mm"), help="unit of --lateral (default mm)"
-    )
-    p.add_argument("--distance-unit", required=True, help="distance unit of the files (m, mm)")
-    p.add_argument(
-        "--displacement-unit", required=True, help="displacement unit of the files (m, mm, um)"
-    )
-    p.add_argument(
-        "--resample",
-        action="store_true",
-        help="resample lines onto a common uniform grid (their overlap)",
-    )
-    p.add_argument(
-        "--rail",
-        nargs="+",
-        default=None,
-        metavar="FILE",
-        help="rail roughness line file(s) to combine with the wheel (same units)",
-    )
-    p.add_argument(
-        "--rail-lateral",
-        type=_floats,
-        default=None,
-        help="lateral positions of the --rail files (as --lateral)",
-    )
-    g = p.add_argument_group("scene (SI units)")
-    g.add_argument("--wheel-radius", type=float, default=0.46, help="wheel radius R [m]")
-    g.add_argument("--rail-radius", type=float, default=0.46, help="rail transverse radius [m]")
-    g.add_argument("--youngs-modulus", type=float, default=STEEL_E, help="E [Pa]")
-    g.add_argument("--poisson-ratio", type=float, default=STEEL_NU, help="nu")
-    m = g.add_mutually_exclusive_group()
-    m.add_argument("--load", type=float, default=None, help="nominal load P0 [N] (default 50e3)")
-    m.add_argument("--approach", type=float, default=None, help="nominal approach [m]")
-    p.add_argument(
-        "--models",
-        default=",".join(DEFAULT_MODELS),
-        help=f"comma list of models (default {','.join(DEFAULT_MODELS)})",
-    )
-    p.add_argument(
-        "--speed-kmh",
-        type=float,
-        default=None,
-        help="train speed [km/h]: bands centred in frequency f = V/wavelength "
-        "instead of wavelength (the table keeps a wavelength column)",
-    )
-    p.add_argument(
-        "--margin",
-        type=float,
-        default=None,
-        metavar="M",
-        help="skip this length at each profile end [m] (default 4 a)",
-    )
-    p.add_argument(
-        "--boussinesq-step",
-        type=int,
-        default=4,
-        help="evaluate Boussinesq every N positions (default 4)",
-    )
-    p.add_argument("--out", default="measured_out", help="output folder (default measured_out)")
-    return p
-
-
-def cli_main(argv=None) -> int:
-    """Command line of the measured-data workflow; returns the exit status.
-
-    Writes ``<out>/measured_bands.csv`` and ``<out>/measured_bands.png``.
-    """
-    from .roughness import read_profiles
-
-    args = build_parser().parse_args(argv)
-    scale = 1e-3 if args.lateral_unit == "mm" else 1.0
-    models = [t.strip() for t in args.models.split(",") if t.strip()]
-    try:
-        scene_kw = dict(
-            wheel_radius=args.wheel_radius,
-            rail_radius=args.rail_radius,
-            youngs_modulus=args.youngs_modulus,
-            poisson_ratio=args.poisson_ratio,
-        )
-        scene = (
-            Scene(**scene_kw, approach=args.approach)
-            if args.approach is not None
-            else Scene(**scene_kw, load=args.load if args.load is not None else 50e3)
-        )
-
-        def read(files, lateral):
-            if lateral is None:
-                if len(files) > 1:
-                    raise ValueError("--lateral is required with more than one file")
-                lateral = [0.0]
-            y = np.asarray(lateral) * scale
-            x, r = read_profiles(
-                files,
-                lateral=y,
-                distance_unit=args.distance_unit,
-                displacement_unit=args.displacement_unit,
-                resample=args.resample,
-            )
-            return x, (r[:, 0] if r.shape[1] == 1 else r), (None if r.shape[1] == 1 else y)
-
-        x, r, y = read(args.files, args.lateral)
-        speed = None if args.speed_kmh is None else args.speed_kmh / 3.6
-        res = run_models(
-            scene,
-            x,
-            r,
-            lateral=y,
-            models=models,
-            speed=speed,
-            margin=args.margin,
-            boussinesq_step=args.boussinesq_step,
-            progress=True,
-        )
-        extra, combined = {}, None
-        if args.rail:
-            xr, rr, yr = read(args.rail, args.rail_lateral)
-            rail = run_models(scene, xr, rr, lateral=yr, models=[], speed=speed, margin=args.margin)
-            if rail.centres.size == res.centres.size and np.allclose(rail.centres, res.centres):
-                combined = combine_levels(res.input_level, rail.input_level)
-            else:
-                common, iw, ir = np.intersect1d(
-                    np.round(res.centres, 12), np.round(rail.centres, 12), return_indices=True
-                )
-                combined = np.full(res.centres.size, np.nan)
-                combined[iw] = combine_levels(res.input_level[iw], rail.input_level[ir])
-            extra["rail_level_dB_re_1um"] = np.interp(
-                res.centres, rail.centres, rail.input_level, left=np.nan, right=np.nan
-            )
-            extra["combined_energy_sum_dB_re_1um"] = combined
-            try:
-                xs, rs = combine_profiles(x, r, xr, rr)
-            except ValueError as exc:
-                print(f"note: no sample-by-sample sum ({exc})", file=sys.stderr)
-            else:
-                lines = rs if rs.ndim == 2 else rs[:, None]
-                summed = run_models(
-                    scene,
-                    xs,
-                    rs if lines.shape[1] > 1 else lines[:, 0],
-                    lateral=y if lines.shape[1] > 1 else None,
-                    models=[],
-                    speed=speed,
-                    margin=args.margin,
-                )
-                extra["combined_profile_sum_dB_re_1um"] = np.interp(
-                    res.centres, summed.centres, summed.input_level, left=np.nan, right=np.nan
-                )
-        out = Path(args.out)
-        out.mkdir(parents=True, exist_ok=True)
-        path = write_csv(
-            res,
-            out / "measured_bands.csv",
-            extra=extra,
-            header=[
-                f"files: {' '.join(args.files)}",
-                f"rail: {' '.join(args.rail) if args.rail else 'none'}",
-            ],
-        )
-        plot(res, out / "measured_bands.png", combined=combined)
-    except (ValueError, TypeError, OSError) as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
-    print(f"wrote {path} and {out / 'measured_bands.png'}")
-    return 0

@@ -1,4 +1,20 @@
-"""``contact-filters report``: build the HTML report from the stored reference data.
+"""The application: ``contact-filters`` and the reports layer's ``report`` and ``demo``.
+
+:func:`main` assembles the command line from the commands each layer registers (the
+layers depend one way, filters <- meshes <- fem <- validation <- reports, and the
+application sits on top):
+
+============  ========================  ==================================================
+layer         module                    commands
+============  ========================  ==================================================
+filters       :mod:`filters.cli`        ``filter``, ``measured``, ``interaction`` (their
+                                        plots passed in from :mod:`reports`)
+validation    :mod:`validation.cli`     ``reference``
+reports       this module               ``demo``, ``report``
+============  ========================  ==================================================
+
+``report`` builds the HTML report from the stored reference data; ``cli_main`` runs it
+alone.
 
 Examples
 --------
@@ -14,19 +30,14 @@ from __future__ import annotations
 
 import argparse
 import sys
+import time
 from collections.abc import Sequence
 from pathlib import Path
 
-__all__ = ["build_parser", "cli_main"]
+__all__ = ["main", "build_app_parser", "register", "build_parser", "cli_main"]
 
 
-def build_parser(prog: str = "contact-filters report") -> argparse.ArgumentParser:
-    """The ``report`` sub-command's argument parser."""
-    p = argparse.ArgumentParser(
-        prog=prog,
-        description="Build the static HTML report (summary table, seed figure analogues, "
-        "pyvista renders, provenance, definitions) from the stored reference data.",
-    )
+def _add_report_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--out",
         type=Path,
@@ -46,12 +57,22 @@ def build_parser(prog: str = "contact-filters report") -> argparse.ArgumentParse
         "images or console errors; save screenshot.png beside the page",
     )
     p.add_argument("--quiet", action="store_true", help="no progress bars")
+
+
+_REPORT_DESCRIPTION = (
+    "Build the static HTML report (summary table, seed figure analogues, "
+    "pyvista renders, provenance, definitions) from the stored reference data."
+)
+
+
+def build_parser(prog: str = "contact-filters report") -> argparse.ArgumentParser:
+    """The ``report`` sub-command's argument parser."""
+    p = argparse.ArgumentParser(prog=prog, description=_REPORT_DESCRIPTION)
+    _add_report_arguments(p)
     return p
 
 
-def cli_main(argv: Sequence[str] | None = None) -> int:
-    """Run ``contact-filters report``; returns the exit status."""
-    args = build_parser().parse_args(argv)
+def _cmd_report(args: argparse.Namespace) -> int:
     from reports.build import build
 
     try:
@@ -78,5 +99,114 @@ def cli_main(argv: Sequence[str] | None = None) -> int:
     return 0
 
 
+def cli_main(argv: Sequence[str] | None = None) -> int:
+    """Run ``contact-filters report``; returns the exit status."""
+    return _cmd_report(build_parser().parse_args(argv))
+
+
+def _cmd_demo(args: argparse.Namespace) -> int:
+    from filters.cli import scene_from_args
+
+    from .demo import run_demo
+
+    scene = scene_from_args(args)
+    t0 = time.perf_counter()
+    written = run_demo(args.out, models=args.models, scene=scene)
+    print(
+        f"contact-filters: demo finished in {time.perf_counter() - t0:.1f} s; wrote:",
+        file=sys.stderr,
+    )
+    for pth in written:
+        print(f"  {pth}", file=sys.stderr)
+    return 0
+
+
+def register(subparsers) -> None:
+    """Add ``demo`` and ``report`` to the application's sub-parsers (handler in ``args._run``)."""
+    from filters.cli import add_scene_arguments, guarded, model_list
+    from filters.models import names
+
+    fast = names(fast=True)
+    d = subparsers.add_parser(
+        "demo",
+        help="the seed's scenes through every fast model (CSV + PNG)",
+        description="Reproduce the seed's Figs 2, 5, 6 and 8 with the fast "
+        "models and write CSV tables and PNG plots to --out.",
+    )
+    d.add_argument("--out", type=Path, default=Path("out/demo"), help="output folder")
+    d.add_argument(
+        "--models",
+        type=model_list,
+        default=list(fast),
+        help=f"comma-separated models (default {','.join(fast)})",
+    )
+    add_scene_arguments(d, default_load=50e3)
+    d.set_defaults(_run=guarded(_cmd_demo))
+    r = subparsers.add_parser(
+        "report",
+        help="the HTML report with renders, built from the stored data",
+        description=_REPORT_DESCRIPTION,
+    )
+    _add_report_arguments(r)
+    r.set_defaults(_run=_cmd_report)
+
+
+def _close(fig) -> None:
+    import matplotlib.pyplot as plt
+
+    plt.close(fig)
+
+
+def _plot_measured(result, path, *, combined) -> None:
+    from .profile_figures import plot_measured
+
+    _close(plot_measured(result, path, combined=combined))
+
+
+def _plot_interaction(result, path, *, spectra) -> None:
+    from .profile_figures import plot_interaction
+
+    _close(plot_interaction(result, path, spectra=spectra))
+
+
+def _plot_filter_effect(path, runs, *, axis, title) -> Path:
+    from .figures import plot_filter_effect
+
+    return plot_filter_effect(path, runs, axis=axis, title=title)
+
+
+def build_app_parser() -> argparse.ArgumentParser:
+    """The ``contact-filters`` parser: every layer's commands (module docstring)."""
+    import filters.cli
+    import validation.cli
+
+    p = argparse.ArgumentParser(
+        prog="contact-filters",
+        description=(
+            "Wheel/rail contact filters for rolling-noise prediction: equivalent roughness at "
+            "constant load, blocked force at imposed approach and one-third-octave filter "
+            "effects from the window, 2-D mattress, Remington (and, where installed, "
+            "Boussinesq, 3-D DPRS and finite-element) models. All quantities in SI units."
+        ),
+        epilog="Example: contact-filters filter --shape dipped --load 50e3 --out out/dipped",
+    )
+    sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    filters.cli.register(
+        sub,
+        plot_filter_effect=_plot_filter_effect,
+        plot_measured=_plot_measured,
+        plot_interaction=_plot_interaction,
+    )
+    validation.cli.register(sub)
+    register(sub)
+    return p
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of ``contact-filters``; returns the process exit code."""
+    args = build_app_parser().parse_args(list(sys.argv[1:] if argv is None else argv))
+    return args._run(args)
+
+
 if __name__ == "__main__":
-    sys.exit(cli_main())
+    sys.exit(main())

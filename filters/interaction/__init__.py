@@ -9,7 +9,7 @@ both with loss of contact.
 
 Modules: :mod:`.track` (beam receptance and its fit), :mod:`.vehicle` (wheel),
 :mod:`.contact` (compiled contact laws), :mod:`.simulate` (time stepping, spectra,
-files, plot), :mod:`.cases` (named roughness cases), :mod:`.cli` (command line).
+files), :mod:`.cases` (named roughness cases), :mod:`.cli` (command line).
 """
 
 from .cases import CASES, CaseProfile, case_profile, simulate_case
@@ -20,7 +20,6 @@ from .simulate import (
     band_spectra,
     default_rail_model,
     linear_force,
-    plot,
     simulate,
     write_csv,
 )
@@ -46,7 +45,6 @@ __all__ = [
     "band_spectra",
     "default_rail_model",
     "linear_force",
-    "plot",
     "simulate",
     "write_csv",
     "RailFit",

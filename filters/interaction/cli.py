@@ -1,33 +1,34 @@
-"""Command line of the time-domain interaction model.
+"""Command line of the time-domain interaction model (``contact-filters interaction``).
 
 ``cli_main(["--case", "dipped_joint", "--contact", "mattress", "--out", "runs/dj"])``
-writes ``<out>/interaction_time.csv``, ``<out>/interaction_bands.csv`` and
-``<out>/interaction.png``. ``--profile FILE`` reads a roughness profile instead
-(:func:`filters.roughness.read_profile`: distance and roughness columns in the units
-given by ``--distance-unit`` and ``--displacement-unit``, default m; resampled to a uniform
-grid). All other values are SI, as in the project's main CLI: ``--speed`` [m/s],
-``--load`` [N].
+writes ``<out>/interaction_time.csv`` and ``<out>/interaction_bands.csv``, and
+``<out>/interaction.png`` when a ``plot`` callback is given (the application passes
+:func:`reports.profile_figures.plot_interaction`). ``--profile FILE`` reads a roughness
+profile instead (:func:`filters.roughness.read_profile`: distance and roughness columns
+in the units given by ``--distance-unit`` and ``--displacement-unit``, default m;
+resampled to a uniform grid). All other values are SI, as in the project's main CLI:
+``--speed`` [m/s], ``--load`` [N].
 """
 
 from __future__ import annotations
 
 import argparse
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 
-__all__ = ["build_parser", "cli_main"]
+__all__ = ["DESCRIPTION", "add_arguments", "run", "build_parser", "cli_main"]
+
+#: Description of the command (its ``--help``).
+DESCRIPTION = (
+    "Time-domain wheel/rail interaction with the contact filter at every step (seed section 5.3)."
+)
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The argparse parser of :func:`cli_main`."""
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    """Add the options of the interaction command to parser ``p``."""
     from .cases import CASES
     from .contact import CONTACTS
 
-    p = argparse.ArgumentParser(
-        prog="contact-filters interaction",
-        description="Time-domain wheel/rail interaction with the contact filter at every "
-        "step (seed section 5.3).",
-    )
     src = p.add_mutually_exclusive_group(required=True)
     src.add_argument("--case", choices=sorted(CASES), help="named roughness case")
     src.add_argument("--profile", type=Path, help="roughness profile file (x [m], r [m])")
@@ -64,25 +65,24 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=int, default=1, help="seed of random roughness cases")
     p.add_argument("--out", type=Path, required=True, help="output folder")
     p.add_argument("--no-plot", action="store_true", help="skip the PNG plot")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argparse parser of :func:`cli_main`."""
+    p = argparse.ArgumentParser(prog="contact-filters interaction", description=DESCRIPTION)
+    add_arguments(p)
     return p
 
 
-def cli_main(argv: Sequence[str] | None = None) -> int:
-    """Run the interaction model from the command line; returns the exit status.
+def run(args: argparse.Namespace, *, plot: Callable | None = None) -> int:
+    """Run the interaction command of parsed ``args``; returns the exit status.
 
-    Examples
-    --------
-    >>> import contextlib, io, tempfile
-    >>> with tempfile.TemporaryDirectory() as d, contextlib.redirect_stdout(io.StringIO()):
-    ...     status = cli_main(["--case", "dipped_joint", "--duration", "0.005", "--out", d,
-    ...                        "--no-plot"])
-    >>> status
-    0
+    ``plot(result, path, *, spectra)`` draws ``<out>/interaction.png`` (skipped with
+    ``--no-plot`` or when None).
     """
     from .cases import case_profile
-    from .simulate import band_spectra, plot, simulate, write_csv
+    from .simulate import band_spectra, simulate, write_csv
 
-    args = build_parser().parse_args(None if argv is None else list(argv))
     speed, load = args.speed, args.load
     if args.case is not None:
         dur = 1.0 if args.duration is None else args.duration
@@ -113,11 +113,8 @@ def cli_main(argv: Sequence[str] | None = None) -> int:
     )
     spectra = band_spectra(res)
     paths = write_csv(res, args.out, spectra=spectra)
-    if not args.no_plot:
-        import matplotlib.pyplot as plt
-
-        fig = plot(res, args.out / "interaction.png", spectra=spectra)
-        plt.close(fig)
+    if plot is not None and not args.no_plot:
+        plot(res, args.out / "interaction.png", spectra=spectra)
         paths.append(args.out / "interaction.png")
     print(
         f"simulated {res.duration:.4g} s in {res.wall_time:.3g} s wall "
@@ -127,3 +124,20 @@ def cli_main(argv: Sequence[str] | None = None) -> int:
     for pth in paths:
         print(pth)
     return 0
+
+
+def cli_main(argv: Sequence[str] | None = None, *, plot: Callable | None = None) -> int:
+    """Run the interaction model from the command line; returns the exit status.
+
+    ``plot`` as in :func:`run` (None: CSV files only).
+
+    Examples
+    --------
+    >>> import contextlib, io, tempfile
+    >>> with tempfile.TemporaryDirectory() as d, contextlib.redirect_stdout(io.StringIO()):
+    ...     status = cli_main(["--case", "dipped_joint", "--duration", "0.005", "--out", d,
+    ...                        "--no-plot"])
+    >>> status
+    0
+    """
+    return run(build_parser().parse_args(None if argv is None else list(argv)), plot=plot)

@@ -60,7 +60,6 @@ __all__ = [
     "linear_force",
     "default_rail_model",
     "write_csv",
-    "plot",
 ]
 
 _RAIL_CACHE: dict[TrackParameters, RailModel] = {}
@@ -728,57 +727,3 @@ def write_csv(
         comments=meta,
     )
     return [p1, p2]
-
-
-def plot(result: InteractionResult, path=None, *, spectra: BandSpectra | None = None):
-    """Plot force and displacements against time and their band spectra.
-
-    Parameters
-    ----------
-    result : InteractionResult
-        The run.
-    path : path-like or None
-        Image file to save (PNG); None returns the figure only.
-    spectra : BandSpectra or None
-        Band spectra (default :func:`band_spectra`).
-
-    Returns
-    -------
-    matplotlib.figure.Figure
-
-    Examples
-    --------
-    >>> x = np.arange(0, 3000) * 2e-4
-    >>> res = simulate(x, np.zeros(x.size), speed=10.0, load=25e3, duration=0.01)
-    >>> fig = plot(res, spectra=band_spectra(res, centres=[1000.0]))
-    >>> len(fig.axes)
-    4
-    >>> import matplotlib.pyplot as plt; plt.close(fig)
-    """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    spectra = spectra or band_spectra(result)
-    fig, ax = plt.subplots(2, 2, figsize=(11, 7))
-    ax[0, 0].plot(result.time, result.contact_force / 1e3, lw=0.6)
-    ax[0, 0].set(xlabel="time [s]", ylabel="contact force [kN]")
-    ax[0, 1].plot(result.time, result.rail_displacement * 1e6, lw=0.6, label="rail")
-    ax[0, 1].plot(result.time, result.wheel_displacement * 1e6, lw=0.6, label="wheel")
-    ax[0, 1].set(xlabel="time [s]", ylabel="displacement [um]")
-    ax[0, 1].legend()
-    ax[1, 0].semilogx(spectra.frequency, spectra.force, "o-")
-    ax[1, 0].set(xlabel="frequency [Hz]", ylabel="force [dB re 1 N]")
-    ax[1, 1].semilogx(spectra.frequency, spectra.rail, "o-", label="rail")
-    ax[1, 1].semilogx(spectra.frequency, spectra.wheel, "s-", label="wheel")
-    ax[1, 1].set(xlabel="frequency [Hz]", ylabel="displacement [dB re 1 um]")
-    ax[1, 1].legend()
-    fig.suptitle(
-        f"{result.contact} contact, V = {result.speed * 3.6:.0f} km/h, "
-        f"P0 = {result.load / 1e3:g} kN"
-    )
-    fig.tight_layout()
-    if path is not None:
-        fig.savefig(path, dpi=120)
-    return fig

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import csv
 import math
 
 import numpy as np
@@ -66,78 +65,6 @@ def test_levels_and_filter_effects_against_analytic():
     expect = 20 * math.log10(2e-6 * 2 * special.j1(ka) / ka / math.sqrt(2 * ms))
     assert_allclose(res.filter_effect["dprs"][i], expect, atol=0.05)
     assert set(res.filter_effect) == {"window", "dprs"}
-
-
-def _write_lines(tmp_path, r, prefix="w"):
-    paths = []
-    for j in range(r.shape[1]):
-        p = tmp_path / f"{prefix}{j}.txt"
-        p.write_text(
-            "\n".join(f"{xi * 1e3:.6f} {ri * 1e6:.9f}" for xi, ri in zip(X, r[:, j], strict=True))
-        )
-        paths.append(str(p))
-    return paths
-
-
-def test_cli_writes_table_and_plot_with_combined_rail(tmp_path):
-    """The CLI shall write the band table and the plot; the combined column shall be the
-    energy sum of the wheel and rail levels (to the table's 6 significant digits), and the
-    profile-sum column the level of the summed lines: at 50 mm amplitudes 1+2, 2+2, 3+2 um,
-    energy mean 10 log10((9 + 16 + 25) / 6) dB re 1 um."""
-    y, amps, r = _cosines()
-    wheel = _write_lines(tmp_path, r, "w")
-    rail = _write_lines(tmp_path, r[:, 1:2], "r")
-    out = tmp_path / "out"
-    rc = measured.cli_main(
-        [
-            *wheel,
-            "--lateral=-8,0,8",
-            "--distance-unit",
-            "mm",
-            "--displacement-unit",
-            "um",
-            "--models",
-            "window,mattress",
-            "--rail",
-            *rail,
-            "--margin",
-            str(MARGIN),
-            "--out",
-            str(out),
-        ]
-    )
-    assert rc == 0
-    assert (out / "measured_bands.png").stat().st_size > 1000
-    rows = [
-        ln for ln in (out / "measured_bands.csv").read_text().splitlines() if not ln.startswith("#")
-    ]
-    table = list(csv.DictReader(rows))
-    assert {
-        "mattress_filter_effect_dB",
-        "combined_energy_sum_dB_re_1um",
-        "combined_profile_sum_dB_re_1um",
-    } <= set(table[0])
-    row50 = min(table, key=lambda rw: abs(float(rw["wavelength_m"]) - 0.05))
-    assert_allclose(
-        float(row50["combined_profile_sum_dB_re_1um"]), 10 * math.log10(50 / 6), atol=1e-3
-    )
-    for row in table:
-        lw = float(row["input_level_dB_re_1um"])
-        lr = float(row["rail_level_dB_re_1um"])
-        if math.isfinite(lw) and math.isfinite(lr) and lw > -100 and lr > -100:
-            expect = 10 * math.log10(10 ** (lw / 10) + 10 ** (lr / 10))
-            assert_allclose(float(row["combined_energy_sum_dB_re_1um"]), expect, atol=1e-3)
-
-
-def test_cli_reports_bad_input(tmp_path, capsys):
-    """Several files without --lateral shall fail with exit status 2 and a message."""
-    y, amps, r = _cosines()
-    wheel = _write_lines(tmp_path, r[:, :2], "w")
-    rc = measured.cli_main(
-        [*wheel, "--distance-unit", "mm", "--displacement-unit", "um", "--out", str(tmp_path / "o")]
-    )
-    assert rc == 2
-    assert "--lateral" in capsys.readouterr().err
 
 
 @pytest.mark.parametrize(

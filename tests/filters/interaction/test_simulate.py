@@ -17,7 +17,6 @@ from filters.interaction import (
     cli_main,
     default_rail_model,
     linear_force,
-    plot,
     simulate,
     wheel_receptance,
     write_csv,
@@ -218,9 +217,10 @@ def test_bad_input():
         simulate(x, r, speed=10.0, load=LOAD, rail="stiff")
 
 
-def test_files_plot_and_cli(tmp_path):
+def test_files_and_cli(tmp_path):
     """The CSV writer shall write units in the column names and the time history back
-    exactly (10 significant digits); the CLI shall write both files and the plot."""
+    exactly (10 significant digits); the CLI without a plot callback shall write both files
+    and no PNG (the application's plot: tests/reports/test_cli.py)."""
     c = case_profile("block_braked", duration=0.05)
     res = simulate(c.x, c.r, speed=c.speed, load=c.load, contact="mattress", duration=0.04)
     p_time, p_bands = write_csv(res, tmp_path, spectra=band_spectra(res, centres=[500.0]))
@@ -230,13 +230,12 @@ def test_files_plot_and_cli(tmp_path):
     data = np.loadtxt(p_time, delimiter=",", comments="#", skiprows=len(lines) - res.time.size)
     assert_allclose(data[:, 2], res.contact_force, rtol=1e-9, atol=0)
     assert "frequency_Hz" in p_bands.read_text()
-    import matplotlib.pyplot as plt
-
-    plt.close(plot(res, tmp_path / "a.png"))
-    assert (tmp_path / "a.png").stat().st_size > 0
     out = tmp_path / "cli"
     assert cli_main(["--case", "corrugated", "--duration", "0.03", "--out", str(out)]) == 0
-    assert (out / "interaction_time.csv").exists() and (out / "interaction.png").exists()
+    assert sorted(p.name for p in out.iterdir()) == [
+        "interaction_bands.csv",
+        "interaction_time.csv",
+    ]
 
 
 def test_default_rail_model_is_the_fit():

@@ -1,0 +1,74 @@
+"""The application's command line (reports/cli.py): every layer's commands, with figures."""
+
+import tomllib
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from reports import cli
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def test_entry_point_is_the_application():
+    """The contact-filters script shall run reports.cli:main (the layer above all others)."""
+    meta = tomllib.loads((ROOT / "pyproject.toml").read_text())
+    assert meta["project"]["scripts"]["contact-filters"] == "reports.cli:main"
+
+
+def test_help_lists_every_layers_commands(capsys):
+    """--help shall exit 0 and list the commands of every layer."""
+    with pytest.raises(SystemExit) as e:
+        cli.main(["--help"])
+    assert e.value.code == 0
+    out = capsys.readouterr().out
+    for command in ("filter", "measured", "interaction", "reference", "demo", "report"):
+        assert f"    {command}" in out, command
+
+
+def test_filter_writes_tables_and_plot(tmp_path):
+    """The filter command of the application shall write both tables and the PNG."""
+    argv = ["filter", "--shape", "cosine", "--models", "window,mattress", "--out", str(tmp_path)]
+    assert cli.main(argv) == 0
+    for name in ("profile_results.csv", "filter_effect.csv"):
+        assert (tmp_path / name).stat().st_size > 100, name
+    assert (tmp_path / "filter_effect.png").stat().st_size > 1000
+
+
+def test_measured_writes_table_and_plot(tmp_path, capsys):
+    """The measured command of the application shall write the band table and its PNG."""
+    x = np.arange(4000) * 0.25  # [mm]
+    f = tmp_path / "line.txt"
+    f.write_text("\n".join(f"{a:.3f} {np.cos(2 * np.pi * a / 50.0):.6f}" for a in x))
+    out = tmp_path / "out"
+    argv = ["measured", str(f), "--distance-unit", "mm", "--displacement-unit", "um"]
+    assert cli.main([*argv, "--models", "window", "--out", str(out)]) == 0
+    assert (out / "measured_bands.csv").exists()
+    assert (out / "measured_bands.png").stat().st_size > 1000
+    assert "and " + str(out / "measured_bands.png") in capsys.readouterr().out
+
+
+def test_interaction_writes_files_and_plot(tmp_path):
+    """The interaction command of the application shall write both CSV files and the plot,
+    and skip the plot with --no-plot."""
+    argv = ["interaction", "--case", "corrugated", "--duration", "0.03"]
+    assert cli.main([*argv, "--out", str(tmp_path / "a")]) == 0
+    assert (tmp_path / "a" / "interaction_time.csv").exists()
+    assert (tmp_path / "a" / "interaction.png").stat().st_size > 1000
+    assert cli.main([*argv, "--out", str(tmp_path / "b"), "--no-plot"]) == 0
+    assert not (tmp_path / "b" / "interaction.png").exists()
+
+
+def test_reference_without_action_is_refused(capsys):
+    """``reference`` without an action (or --check) shall exit 2 naming the actions."""
+    with pytest.raises(SystemExit) as e:
+        cli.main(["reference"])
+    assert e.value.code == 2
+    assert "generate or check" in capsys.readouterr().err
+
+
+def test_report_bad_output_path_is_refused(tmp_path):
+    """The report command shall refuse a page path that is not .html (exit 2), as
+    ``contact-filters report`` alone does."""
+    assert cli.main(["report", "--out", str(tmp_path / "x.png"), "--quiet"]) == 2

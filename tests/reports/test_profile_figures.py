@@ -1,0 +1,52 @@
+"""Figures of the measured and interaction workflows (reports/profile_figures.py)."""
+
+import numpy as np
+import pytest
+
+from filters import Scene, measured
+from filters.interaction import band_spectra, case_profile, simulate
+from reports import demo, figures, profile_figures
+
+plt = pytest.importorskip("matplotlib.pyplot")
+
+
+def test_interaction_plot_has_four_panels_and_saves(tmp_path):
+    """The interaction plot shall draw force and displacements against time and their band
+    spectra (four panels) and save the PNG."""
+    c = case_profile("block_braked", duration=0.05)
+    res = simulate(c.x, c.r, speed=c.speed, load=c.load, contact="mattress", duration=0.04)
+    fig = profile_figures.plot_interaction(
+        res, tmp_path / "a.png", spectra=band_spectra(res, centres=[500.0])
+    )
+    assert len(fig.axes) == 4
+    assert fig.axes[0].get_ylabel() == "contact force [kN]"
+    plt.close(fig)
+    assert (tmp_path / "a.png").stat().st_size > 1000
+
+
+def test_measured_plot_draws_every_model_and_the_limit(tmp_path):
+    """The measured plot shall draw the input, one curve per model, the combined level and
+    the limit spectrum, and save the PNG."""
+    x = np.arange(4000) * 0.25e-3
+    r = 1e-6 * np.cos(2 * np.pi * x / 0.05)
+    res = measured.run_models(Scene(load=50e3), x, r, models=["window", "mattress"])
+    fig = profile_figures.plot_measured(res, tmp_path / "m.png", combined=res.input_level + 3)
+    labels = [ln.get_label() for ln in fig.axes[0].get_lines()]
+    assert labels[0].startswith("measured") and labels[-1] == "iso3095_2013_limit"
+    assert {"window: equivalent roughness", "mattress: equivalent roughness"} <= set(labels)
+    assert "wheel + rail (combined)" in labels
+    plt.close(fig)
+    assert (tmp_path / "m.png").stat().st_size > 1000
+
+
+def test_demo_plots_every_table_but_the_profile(tmp_path):
+    """The demo shall draw a PNG beside each band table, titled by its curvature ratio,
+    and none beside the dipped-joint profile table."""
+    t = tmp_path / "fig6_filter_effect_cr0.3.csv"
+    t.write_text("f_nd,filter_effect_window_dB\n0.1,0\n0.2,-1\n0.4,-4\n")
+    png = demo.plot_table(t)
+    assert png == t.with_suffix(".png") and png.stat().st_size > 1000
+    assert figures.read_csv(t)["filter_effect_window_dB"][2] == -4
+    profile = tmp_path / "fig8_dipped_joint_profile.csv"
+    profile.write_text("x_c_m,r_m\n0,0\n1,1\n")
+    assert demo.plot_table(profile) is None

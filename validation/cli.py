@@ -1,0 +1,94 @@
+"""The validation layer's command of ``contact-filters``: ``reference``.
+
+``contact-filters reference generate|check`` (or ``reference --check``) generates the
+stored reference data of ``validation/reference/`` or checks the stored files against
+their schema and checksums. The application (:func:`reports.cli.main`) mounts it through
+:func:`register`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import functools
+import sys
+from pathlib import Path
+
+from filters.cli import guarded
+from filters.models import names
+
+__all__ = ["register"]
+
+
+def register(subparsers) -> None:
+    """Add ``reference`` to the application's sub-parsers (handler in ``args._run``)."""
+    ref = subparsers.add_parser(
+        "reference",
+        help="generate or check the stored reference data",
+        description=(
+            "Generate the reference data of validation/reference/ (offline; FE cases take "
+            "hours) or check the stored files against their schema and checksums. An "
+            "interrupted generation resumes where it stopped."
+        ),
+    )
+    ref_sub = ref.add_subparsers(dest="action", required=False, metavar="ACTION")
+    gen = ref_sub.add_parser("generate", help="compute and store reference cases")
+    gen.add_argument(
+        "--case", action="append", default=None, help="case name (repeatable; default: every case)"
+    )
+    gen.add_argument(
+        "--model",
+        action="append",
+        default=None,
+        help="model name (repeatable; default: boussinesq and fem)",
+    )
+    gen.add_argument(
+        "--level",
+        "--resolution",
+        dest="level",
+        action="append",
+        default=None,
+        help="accuracy level, e.g. fine or coarse (repeatable; default: all levels of the model)",
+    )
+    gen.add_argument(
+        "--directory", type=Path, default=None, help="output folder (default validation/reference)"
+    )
+    chk = ref_sub.add_parser("check", help="verify stored files (schema, checksum)")
+    chk.add_argument("--directory", type=Path, default=None)
+    ref.add_argument("--check", action="store_true", help="same as 'reference check'")
+    ref.set_defaults(_run=guarded(functools.partial(_cmd_reference, parser=ref)))
+
+
+def _cmd_reference(args: argparse.Namespace, *, parser: argparse.ArgumentParser) -> int:
+    from validation import cases, store
+
+    if args.action is None:
+        if not args.check:
+            parser.error("reference needs an action: generate or check (or --check)")
+        args.action = "check"
+        args.directory = None
+    directory = args.directory or store.REFERENCE_DIR
+    if args.action == "check":
+        schemas = {}
+        for stem in sorted(p.stem for p in Path(directory).glob("*.json")):
+            case = stem.split("__")[0]
+            if case in cases.CASES:
+                schemas[stem] = cases.schema(case)
+        problems = store.check(directory=directory, schemas=schemas)
+        n = len(list(Path(directory).glob("*.json")))
+        for pr in problems:
+            print(f"contact-filters: {pr}", file=sys.stderr)
+        print(
+            f"contact-filters: checked {n} reference files: "
+            f"{'all sound' if not problems else f'{len(problems)} problem(s)'}",
+            file=sys.stderr,
+        )
+        return 0 if not problems else 1
+    case_names = args.case or list(cases.CASES)
+    models = args.model or list(names(reference=True))
+    for m in models:
+        levels = args.level or list(cases.LEVELS.get(m, {}))
+        for case in case_names:
+            for lv in levels:
+                path = cases.generate(case, m, lv, directory=directory)
+                print(f"contact-filters: wrote {path}", file=sys.stderr)
+    return 0
