@@ -31,6 +31,9 @@ these directly; they take float64 arrays and floats and are ``@njit(cache=True)`
 ``window_indices(c, w, n) -> (first, last, clipped)``
     The samples 0 .. n-1 within ``w`` samples of the centre ``c`` (fractional), clipped
     to the profile, and whether the profile end clipped them.
+``moving_force(xc, delta, grid, params, work) -> (F, edge)``
+    The time-domain law of the mattress (:func:`filters.mattress.time_domain_law`,
+    signature :data:`filters._time_domain.LAW_SIGNATURE`).
 
 Why Newton terminates exactly: on one linear piece the Newton step lands on the
 piece's own root. Because F is convex, every Newton iterate after the first lies at
@@ -60,7 +63,9 @@ import math
 import numpy as np
 from numba import njit
 
-__all__ = ["force_and_slope", "solve_load", "window_indices"]
+from ._time_domain import LAW_SIGNATURE
+
+__all__ = ["force_and_slope", "solve_load", "window_indices", "moving_force"]
 
 # reassoc lets LLVM vectorise the reductions; inputs are validated finite upstream.
 _FAST = {"reassoc", "nsz", "arcp", "contract"}
@@ -105,6 +110,35 @@ def force_and_slope(s, delta, k_dx):
     """
     n, f = _active_sums(s, delta)
     return k_dx * f, k_dx * n
+
+
+@njit(LAW_SIGNATURE, cache=True)
+def moving_force(xc, delta, grid, params, work):
+    """Mattress force [N] at the wheel centre ``xc`` [m] and approach ``delta`` [m] (Eq. 12).
+
+    The springs sit at fixed offsets x'_i = i dx, |x'_i| <= a', from the wheel centre and
+    move with it: gaps ``s_i = x'_i^2 / (2 R_m) - r(x_c + x'_i)`` with r (``grid``, from
+    x = 0) linearly interpolated between its samples, so that a smooth rail gives a
+    constant force; at x_c on a sample this is exactly the sampled Eq. 12.
+    ``params`` = (dx [m], 1 / (2 R_m) [1/m], k dx [N/m], a' [m]); ``work`` holds at least
+    2 a'/dx + 3 floats. ``edge`` is 1 when a window-end spring is in contact.
+    """
+    dx, inv_2rm, k_dx, half_window = params[0], params[1], params[2], params[3]
+    c = xc / dx
+    i0 = int(math.floor(c))
+    fr = c - i0
+    n = int(half_window / dx + 1e-9)
+    m = 2 * n + 1
+    for i in range(m):
+        j = i0 + i - n
+        t = (i - n) * dx
+        work[i] = t * t * inv_2rm - (grid[j] * (1.0 - fr) + grid[j + 1] * fr)
+    s = work[:m]
+    f, _ = force_and_slope(s, delta, k_dx)
+    edge = 0
+    if f > 0.0 and (delta > s[0] or delta > s[m - 1]):
+        edge = 1
+    return f, edge
 
 
 @njit(cache=True)

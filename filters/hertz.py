@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import optimize, special
 
-__all__ = ["HertzSolution", "hertz_circular", "hertz_elliptical"]
+__all__ = ["HertzSolution", "hertz_circular", "hertz_elliptical", "time_domain_law"]
 
 
 @dataclass(frozen=True)
@@ -180,3 +180,60 @@ def hertz_elliptical(
     if swap:
         a, b = b, a
     return HertzSolution(load, delta, a, b, p0, 1.5 * load / delta)
+
+
+def time_domain_law(scene, x, q, *, dx: float | None = None):
+    """The point Hertz spring as a time-domain contact law (the seed's run (a)).
+
+    F = C_H max(0, delta + q(x_c))^(3/2), C_H = P0 / delta0^(3/2) (seed Eq. 3), with
+    ``q`` the roughness fed to the spring (raw, or filtered quasi-statically by a contact
+    model beforehand), linearly interpolated at x_c
+    (:func:`filters._time_domain.hertz_spring`).
+
+    Parameters
+    ----------
+    scene : filters.Scene
+        Nominal load P0 [N] and approach delta0 [m].
+    x : array_like
+        Uniform ascending positions of ``q`` [m].
+    q : array_like
+        Roughness fed to the spring [m], 1-D, positive for an asperity.
+    dx : float or None
+        Spacing of ``x`` [m] when ``x`` is a sub-grid of a longer profile (the profile's
+        spacing is then used as is); None: from ``x``.
+
+    Returns
+    -------
+    filters._time_domain.TimeDomainLaw
+
+    Examples
+    --------
+    A 1 um asperity under the wheel at delta0 gives P0 ((delta0 + 1 um) / delta0)^1.5:
+
+    >>> import numpy as np
+    >>> from filters import Scene
+    >>> s = Scene(load=25e3)
+    >>> x = np.arange(100) * 2e-4
+    >>> law = time_domain_law(s, x, np.full(x.size, 1e-6))
+    >>> f = law.force(0.01, s.approach)
+    >>> bool(abs(f - 25e3 * (1 + 1e-6 / s.approach) ** 1.5) < 1e-9 * f)
+    True
+    """
+    from . import _validate as v
+    from ._time_domain import TimeDomainLaw, hertz_spring
+
+    v.scene(scene)
+    x, q, step = v.profile(x, q)
+    step = step if dx is None else v.positive("dx", dx)
+    grid = np.array(q, dtype=float)  # a copy: the result keeps it
+    return TimeDomainLaw(
+        name="hertz",
+        kernel=hertz_spring,
+        grid=grid,
+        params=np.array([step, scene.load / scene.approach**1.5]),
+        grid_start=float(x[0]),
+        dx=step,
+        work_size=1,
+        input_position=x[0] + step * np.arange(grid.size),
+        input_roughness=grid,
+    )

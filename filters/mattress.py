@@ -60,6 +60,7 @@ __all__ = [
     "solve",
     "equivalent_roughness",
     "blocked_force",
+    "time_domain_law",
 ]
 
 #: Largest integration half-window a'/a: a position whose window-end sample is in
@@ -435,3 +436,65 @@ def blocked_force(
     [0.0]
     """
     return _solve(scene, x, r, positions, lateral, "approach", window, extents=False).force
+
+
+def time_domain_law(scene: Scene, x, r, *, half_window: float):
+    """The mattress as a time-domain contact law (seed section 5.3, run (b)).
+
+    Eq. 12 evaluated at every force evaluation of the time stepping from the raw
+    roughness under the wheel: springs at fixed offsets x'_i = i dx, |x'_i| <= a', from
+    the wheel centre, gaps ``s_i = x'_i^2 / (2 R_m) - r(x_c + x'_i)`` (r linearly
+    interpolated between its samples, so that the springs move with the wheel and a
+    smooth rail gives a constant force), force ``k dx sum max(0, delta - s_i)``
+    (:func:`filters._mattress_kernels.moving_force`). At the roughness samples (x_c on
+    the grid) this is exactly the quasi-static mattress's sampled Eq. 12.
+
+    Parameters
+    ----------
+    scene : Scene
+        Wheel/rail scene (R_m and k of :func:`parameters`).
+    x : array_like
+        Uniform ascending grid [m], at least 20 samples per contact length 2a.
+    r : array_like
+        Roughness on ``x`` [m], 1-D, positive for an asperity.
+    half_window : float
+        Half-length a' of the springs' window [m], > 0; the caller keeps the wheel at
+        least a' + 2 dx inside the grid.
+
+    Returns
+    -------
+    filters._time_domain.TimeDomainLaw
+        Its ``edge`` flag is set when a window-end spring is in contact.
+
+    Examples
+    --------
+    On a smooth rail the nominal approach carries the nominal load, to the sampling
+    offset of the sampled model (module docstring):
+
+    >>> import numpy as np
+    >>> from filters import Scene
+    >>> s = Scene(load=25e3)
+    >>> x = np.arange(2000) * 2e-4
+    >>> law = time_domain_law(s, x, np.zeros(x.size), half_window=4 * s.semi_length)
+    >>> round(law.force(0.2, s.approach) / s.load, 3)
+    1.0
+    """
+    from ._time_domain import TimeDomainLaw
+
+    scene = v.scene(scene)
+    x, r, dx = v.profile(x, r)
+    half_window = v.positive("half_window", half_window)
+    v.sampling(dx, scene.semi_length)
+    par = parameters(scene)
+    grid = r.copy()
+    return TimeDomainLaw(
+        name="mattress",
+        kernel=_k.moving_force,
+        grid=grid,
+        params=np.array([dx, 1.0 / (2.0 * par.radius), par.stiffness * dx, half_window]),
+        grid_start=float(x[0]),
+        dx=dx,
+        work_size=int(2.0 * half_window / dx) + 5,
+        input_position=x[0] + dx * np.arange(grid.size),
+        input_roughness=grid,
+    )

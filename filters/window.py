@@ -30,7 +30,7 @@ from . import _lines
 from . import _validate as v
 from .scene import Scene
 
-__all__ = ["Options", "transfer", "equivalent_roughness", "blocked_force"]
+__all__ = ["Options", "transfer", "equivalent_roughness", "blocked_force", "time_domain_law"]
 
 
 @dataclass(frozen=True)
@@ -202,3 +202,58 @@ def blocked_force(scene: Scene, x, r, *, positions=None, lateral=None) -> np.nda
     """
     q = equivalent_roughness(scene, x, r, positions=positions, lateral=lateral)
     return scene.load + scene.stiffness * q
+
+
+def time_domain_law(scene: Scene, x, r, *, half_window: float):
+    """The window as a time-domain contact law (variant (c) of the interaction).
+
+    Hertz (seed Eq. 3) fed with the mean roughness over the *current* contact length:
+    the window half-length is a = a0 sqrt(d / delta0), d = delta + q_a0 the compression
+    seen through the nominal window a0 (one explicit fixed-point step, so that the law
+    is explicit in the state), clamped to [0.05 a0, ``half_window``]; the means come
+    from the running integral of r (:mod:`filters._window_kernels`).
+
+    Parameters
+    ----------
+    scene : Scene
+        Wheel/rail scene (a0, delta0, P0).
+    x : array_like
+        Uniform ascending grid [m].
+    r : array_like
+        Roughness on ``x`` [m], 1-D, positive for an asperity.
+    half_window : float
+        Largest window half-length a' [m], > 0.
+
+    Returns
+    -------
+    filters._time_domain.TimeDomainLaw
+        Fed with ``r`` on ``x`` (its grid is the running integral of r).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from filters import Scene
+    >>> s = Scene(load=25e3)
+    >>> x = np.arange(2000) * 2e-4
+    >>> law = time_domain_law(s, x, np.zeros(x.size), half_window=4 * s.semi_length)
+    >>> bool(abs(law.force(0.2, s.approach) / s.load - 1) < 1e-12)
+    True
+    """
+    from ._time_domain import TimeDomainLaw
+    from ._window_kernels import running_integral, window_force
+
+    scene = v.scene(scene)
+    x, r, dx = v.profile(x, r)
+    half_window = v.positive("half_window", half_window)
+    params = [dx, scene.load / scene.approach**1.5, half_window, scene.semi_length, scene.approach]
+    return TimeDomainLaw(
+        name="window",
+        kernel=window_force,
+        grid=running_integral(r, dx),
+        params=np.array(params),
+        grid_start=float(x[0]),
+        dx=dx,
+        work_size=int(2.0 * half_window / dx) + 5,
+        input_position=x,
+        input_roughness=r,
+    )

@@ -91,9 +91,11 @@ def plot_interaction(result, path=None, *, spectra=None):
 
     Examples
     --------
-    >>> from filters.interaction import band_spectra, simulate
+    >>> from filters import Scene
+    >>> from filters.interaction import InteractionOptions, band_spectra, simulate
     >>> x = np.arange(0, 3000) * 2e-4
-    >>> res = simulate(x, np.zeros(x.size), speed=10.0, load=25e3, duration=0.01)
+    >>> opts = InteractionOptions(duration=0.01)
+    >>> res = simulate(Scene(load=25e3), x, np.zeros(x.size), speed=10.0, options=opts)
     >>> fig = plot_interaction(res, spectra=band_spectra(res, centres=[1000.0]))
     >>> len(fig.axes)
     4

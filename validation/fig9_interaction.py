@@ -66,15 +66,16 @@ def compute_case(
         (estimates of the filter effect); ``loss_of_contact_a``/``_b`` (fractions of
         samples); ``max_force_a``/``_b`` [N]; ``wall_a``/``wall_b`` [s].
     """
-    from filters import bands
-    from filters.interaction import band_spectra, case_profile, simulate
+    from filters import Scene, bands
+    from filters.interaction import InteractionOptions, band_spectra, case_profile, simulate
 
     c = case_profile(name, duration=duration + 0.02, dx=dx, seed=seed, speed=speed, load=load)
-    kw = dict(speed=c.speed, load=c.load, sample_rate=sample_rate)
-    if name != "dipped_joint":
-        kw["duration"] = duration
-    ra = simulate(c.x, c.r, contact="hertz", prefilter="mattress", **kw)
-    rb = simulate(c.x, c.r, contact="mattress", **kw)
+    scene = Scene(load=c.load)
+    run_for = None if name == "dipped_joint" else duration
+    opts = dict(sample_rate=sample_rate, duration=run_for)
+    a = InteractionOptions(contact="hertz", prefilter="mattress", **opts)
+    ra = simulate(scene, c.x, c.r, speed=c.speed, options=a)
+    rb = simulate(scene, c.x, c.r, speed=c.speed, options=InteractionOptions(**opts))
     sa, sb = band_spectra(ra), band_spectra(rb)
     _, qs = bands.filter_effect(
         c.x,

@@ -8,14 +8,16 @@ force comes from the Hertz spring fed with quasi-statically filtered roughness (
 both with loss of contact.
 
 Modules: :mod:`.track` (beam receptance and its fit), :mod:`.vehicle` (wheel),
-:mod:`.contact` (compiled contact laws), :mod:`.simulate` (time stepping, spectra,
-files), :mod:`.cases` (named roughness cases), :mod:`.cli` (command line).
+:mod:`.contact` (the contact laws, looked up by name in the models' modules),
+:mod:`.simulate` (time stepping, spectra, files), :mod:`.cases` (named roughness cases),
+:mod:`.cli` (command line).
 """
 
 from .cases import CASES, CaseProfile, case_profile, simulate_case
 from .cli import cli_main
 from .simulate import (
     BandSpectra,
+    InteractionOptions,
     InteractionResult,
     band_spectra,
     default_rail_model,
@@ -41,6 +43,7 @@ __all__ = [
     "simulate_case",
     "cli_main",
     "BandSpectra",
+    "InteractionOptions",
     "InteractionResult",
     "band_spectra",
     "default_rail_model",

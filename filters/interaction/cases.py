@@ -23,6 +23,7 @@ References
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -155,14 +156,15 @@ def case_profile(
 def simulate_case(
     name: str,
     *,
-    contact: str = "mattress",
-    prefilter: str | None = "mattress",
-    duration: float | None = None,
+    options=None,
     speed: float | None = None,
     load: float | None = None,
     dx: float = 2e-4,
     seed: int = 1,
-    **options,
+    wheel=None,
+    rail=None,
+    track=None,
+    progress: bool = False,
 ):
     """Run :func:`filters.interaction.simulate` on a named case.
 
@@ -170,20 +172,18 @@ def simulate_case(
     ----------
     name : {"block_braked", "corrugated", "dipped_joint"}
         Case name.
-    contact, prefilter : str
-        Contact law and quasi-static prefilter (as in ``simulate``).
-    duration : float or None
-        Simulated time [s] > 0; None: 1 s for the random cases, the whole 4 m profile
-        for the dipped joint.
+    options : InteractionOptions, optional
+        Contact law, prefilter, duration [s], sample rate [Hz], ... of the run (as in
+        ``simulate``); a duration of None runs 1 s for the random cases and the whole
+        4 m profile for the dipped joint.
     speed, load : float or None
         Override the case's speed [m/s] and load [N].
     dx : float
         Roughness grid spacing [m].
     seed : int
         Seed of the random roughness.
-    **options
-        Further keyword arguments of ``simulate`` (sample_rate, window, wheel, rail,
-        progress, ...).
+    wheel, rail, track, progress
+        As in ``simulate``.
 
     Returns
     -------
@@ -191,23 +191,27 @@ def simulate_case(
 
     Examples
     --------
-    >>> res = simulate_case("dipped_joint", duration=0.01)
+    >>> from filters.interaction import InteractionOptions
+    >>> res = simulate_case("dipped_joint", options=InteractionOptions(duration=0.01))
     >>> round(res.speed * 3.6), res.contact
     (100, 'mattress')
     """
-    from .simulate import simulate
+    from ..scene import Scene
+    from .simulate import InteractionOptions, simulate
 
-    run_for = 1.0 if duration is None else duration
+    options = InteractionOptions() if options is None else options
+    run_for = 1.0 if options.duration is None else options.duration
     c = case_profile(name, duration=run_for + 0.02, dx=dx, seed=seed, speed=speed, load=load)
-    if name != "dipped_joint" and duration is None:
-        duration = run_for
+    if name != "dipped_joint" and options.duration is None:
+        options = dataclasses.replace(options, duration=run_for)
     return simulate(
+        Scene(load=c.load),
         c.x,
         c.r,
         speed=c.speed,
-        load=c.load,
-        contact=contact,
-        prefilter=prefilter,
-        duration=duration,
-        **options,
+        options=options,
+        wheel=wheel,
+        rail=rail,
+        track=track,
+        progress=progress,
     )

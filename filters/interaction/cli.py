@@ -27,7 +27,7 @@ DESCRIPTION = (
 def add_arguments(p: argparse.ArgumentParser) -> None:
     """Add the options of the interaction command to parser ``p``."""
     from .cases import CASES
-    from .contact import CONTACTS
+    from .contact import contacts, prefilters
 
     src = p.add_mutually_exclusive_group(required=True)
     src.add_argument("--case", choices=sorted(CASES), help="named roughness case")
@@ -50,13 +50,13 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument(
         "--contact",
-        choices=sorted(CONTACTS),
+        choices=sorted(contacts()),
         default="mattress",
         help="contact law in the loop (default mattress: the seed's run (b))",
     )
     p.add_argument(
         "--prefilter",
-        choices=["mattress", "window", "none"],
+        choices=[*sorted(prefilters()), "none"],
         default="mattress",
         help="quasi-static filter applied to the roughness of a hertz run",
     )
@@ -80,8 +80,9 @@ def run(args: argparse.Namespace, *, plot: Callable | None = None) -> int:
     ``plot(result, path, *, spectra)`` draws ``<out>/interaction.png`` (skipped with
     ``--no-plot`` or when None).
     """
+    from ..scene import Scene
     from .cases import case_profile
-    from .simulate import band_spectra, simulate, write_csv
+    from .simulate import InteractionOptions, band_spectra, simulate, write_csv
 
     speed, load = args.speed, args.load
     if args.case is not None:
@@ -99,18 +100,13 @@ def run(args: argparse.Namespace, *, plot: Callable | None = None) -> int:
         )
         if speed is None or load is None:
             raise SystemExit("--profile needs --speed [m/s] and --load [N]")
-    prefilter = None if args.prefilter == "none" else args.prefilter
-    res = simulate(
-        x,
-        r,
-        speed=speed,
-        load=load,
+    options = InteractionOptions(
         contact=args.contact,
-        prefilter=prefilter,
+        prefilter=None if args.prefilter == "none" else args.prefilter,
         duration=args.duration,
         sample_rate=args.sample_rate,
-        progress=True,
     )
+    res = simulate(Scene(load=load), x, r, speed=speed, options=options, progress=True)
     spectra = band_spectra(res)
     paths = write_csv(res, args.out, spectra=spectra)
     if plot is not None and not args.no_plot:

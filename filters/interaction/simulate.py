@@ -42,17 +42,19 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-from numba import njit
+from numba import njit, types
 
 from .. import _validate as v
 from .. import bands as _bands
+from .._time_domain import LAW_TYPE
 from ..errors import ContactEdgeError, ConvergenceError
 from ..scene import Scene
-from .contact import CONTACTS, contact_force, running_integral
+from .contact import contact_law, contacts, prefilters
 from .track import RailModel, TrackParameters, fit_rail_model
 from .vehicle import WheelParameters, wheel_receptance
 
 __all__ = [
+    "InteractionOptions",
     "InteractionResult",
     "BandSpectra",
     "simulate",
@@ -80,86 +82,47 @@ def default_rail_model(track: TrackParameters | None = None) -> RailModel:
 
 
 # --------------------------------------------------------------------------- kernel
+# p: 0 x_c at t = 0 from the law's grid start [m], 1 speed [m/s], 2 delta_st [m],
+#    3 load P0 [N], 4 M [kg], 5 k_w [N/m], 6 c_w [N s/m], 7 m_c [kg]
+_F8 = types.float64
+_A1 = types.float64[::1]
+_A2 = types.float64[:, ::1]
+_I8 = types.int64
+
+
 @njit(cache=True)
-def _rhs(t, y, dydt, p, modes, grid, work):
-    """Derivatives of the state; returns (F, u_r, delta, edge flag)."""
-    # p: 0 xc0, 1 speed, 2 kind, 3 dx, 4 c_h, 5 inv_2rm, 6 k_dx, 7 half_window, 8 a0,
-    #    9 delta0, 10 delta_st, 11 load, 12 M, 13 k_w, 14 c_w, 15 m_c
+def _position(t, y, p, modes):
+    """(x_c [m] from the law's grid start, u_r [m], approach delta [m]) of state y at t."""
     nm = modes.shape[0]
     ur = 0.0
     for j in range(nm):
         ur += modes[j, 3] * y[4 + 2 * j] + modes[j, 2] * y[5 + 2 * j]
-    delta = p[10] + ur - y[2]
+    delta = p[2] + ur - y[2]
     xc = p[0] + p[1] * t
-    f, flag = contact_force(
-        int(p[2]), xc, delta, grid, p[3], p[4], p[5], p[6], p[7], p[8], p[9], work
-    )
-    df = f - p[11]
-    spring = p[13] * (y[0] - y[2]) + p[14] * (y[1] - y[3])
+    return xc, ur, delta
+
+
+@njit(cache=True)
+def _derivatives(y, dydt, p, modes, f):
+    """Fill dydt, the derivatives of state y under the contact force f [N]."""
+    nm = modes.shape[0]
+    df = f - p[3]
+    spring = p[5] * (y[0] - y[2]) + p[6] * (y[1] - y[3])
     dydt[0] = y[1]
-    dydt[1] = -spring / p[12]
+    dydt[1] = -spring / p[4]
     dydt[2] = y[3]
-    dydt[3] = (spring + df) / p[15]
+    dydt[3] = (spring + df) / p[7]
     for j in range(nm):
         w = modes[j, 0]
         z = modes[j, 1]
         i = 4 + 2 * j
         dydt[i] = y[i + 1]
         dydt[i + 1] = -w * w * y[i] - 2.0 * z * w * y[i + 1] - df
-    return f, ur, delta, flag
 
 
 @njit(cache=True)
-def _run(y, t0, n_steps, dt, p, modes, grid, out, offset):
-    """Advance ``y`` by ``n_steps`` RK4 steps from t0; fill out[:, offset + i] at t_i.
-
-    out rows: 0 F [N], 1 u_w, 2 u_c, 3 u_r, 4 delta [m], then (optionally) the state.
-    Returns (edge count, t).
-    """
-    n = y.size
-    k1 = np.empty(n)
-    k2 = np.empty(n)
-    k3 = np.empty(n)
-    k4 = np.empty(n)
-    tmp = np.empty(n)
-    work = np.empty(int(2.0 * p[7] / p[3]) + 5)
-    edges = 0
-    t = t0
-    for i in range(n_steps):
-        f, ur, delta, flag = _rhs(t, y, k1, p, modes, grid, work)
-        col = offset + i
-        out[0, col] = f
-        out[1, col] = y[0]
-        out[2, col] = y[2]
-        out[3, col] = ur
-        out[4, col] = delta
-        for j in range(out.shape[0] - 5):
-            out[5 + j, col] = y[j]
-        edges += flag
-        for j in range(n):
-            tmp[j] = y[j] + 0.5 * dt * k1[j]
-        _, _, _, flag = _rhs(t + 0.5 * dt, tmp, k2, p, modes, grid, work)
-        edges += flag
-        for j in range(n):
-            tmp[j] = y[j] + 0.5 * dt * k2[j]
-        _, _, _, flag = _rhs(t + 0.5 * dt, tmp, k3, p, modes, grid, work)
-        edges += flag
-        for j in range(n):
-            tmp[j] = y[j] + dt * k3[j]
-        _, _, _, flag = _rhs(t + dt, tmp, k4, p, modes, grid, work)
-        edges += flag
-        for j in range(n):
-            y[j] += dt / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
-        t = t0 + (i + 1) * dt
-    return edges, t
-
-
-@njit(cache=True)
-def _record(y, t, p, modes, grid, out, col):
-    """Store the outputs of state y at time t in column ``col``."""
-    dydt = np.empty(y.size)
-    work = np.empty(int(2.0 * p[7] / p[3]) + 5)
-    f, ur, delta, flag = _rhs(t, y, dydt, p, modes, grid, work)
+def _store(out, col, f, y, ur, delta):
+    """out rows: 0 F [N], 1 u_w, 2 u_c, 3 u_r, 4 delta [m], then (optionally) the state."""
     out[0, col] = f
     out[1, col] = y[0]
     out[2, col] = y[2]
@@ -167,6 +130,82 @@ def _record(y, t, p, modes, grid, out, col):
     out[4, col] = delta
     for j in range(out.shape[0] - 5):
         out[5 + j, col] = y[j]
+
+
+# The law is called here, in the functions that receive it: passing a first-class
+# function on to a helper costs about 0.1 us per call.
+@njit(
+    types.Tuple((_I8, _F8))(_A1, _F8, _I8, _F8, _A1, _A2, LAW_TYPE, _A1, _A1, _I8, _A2, _I8),
+    cache=True,
+)
+def _run(y, t0, n_steps, dt, p, modes, law, grid, lp, nwork, out, offset):
+    """Advance ``y`` by ``n_steps`` RK4 steps from t0; fill out[:, offset + i] at t_i.
+
+    ``law(xc, delta, grid, lp, work)`` is the contact law (:mod:`filters._time_domain`),
+    ``nwork`` its scratch size. Returns (edge count, t).
+    """
+    n = y.size
+    k1 = np.empty(n)
+    k2 = np.empty(n)
+    k3 = np.empty(n)
+    k4 = np.empty(n)
+    tmp = np.empty(n)
+    work = np.empty(nwork)
+    edges = 0
+    t = t0
+    for i in range(n_steps):
+        xc, ur, delta = _position(t, y, p, modes)
+        f, flag = law(xc, delta, grid, lp, work)
+        _derivatives(y, k1, p, modes, f)
+        _store(out, offset + i, f, y, ur, delta)
+        edges += flag
+        for j in range(n):
+            tmp[j] = y[j] + 0.5 * dt * k1[j]
+        xc, ur, delta = _position(t + 0.5 * dt, tmp, p, modes)
+        f, flag = law(xc, delta, grid, lp, work)
+        _derivatives(tmp, k2, p, modes, f)
+        edges += flag
+        for j in range(n):
+            tmp[j] = y[j] + 0.5 * dt * k2[j]
+        xc, ur, delta = _position(t + 0.5 * dt, tmp, p, modes)
+        f, flag = law(xc, delta, grid, lp, work)
+        _derivatives(tmp, k3, p, modes, f)
+        edges += flag
+        for j in range(n):
+            tmp[j] = y[j] + dt * k3[j]
+        xc, ur, delta = _position(t + dt, tmp, p, modes)
+        f, flag = law(xc, delta, grid, lp, work)
+        _derivatives(tmp, k4, p, modes, f)
+        edges += flag
+        for j in range(n):
+            y[j] += dt / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
+        t = t0 + (i + 1) * dt
+    return edges, t
+
+
+@njit(
+    types.Tuple((_I8, _F8))(_A1, types.int64[::1], _F8, _A1, _A2, LAW_TYPE, _A1, _A1, _I8, _A2),
+    cache=True,
+)
+def _run_chunks(y, bounds, dt, p, modes, law, grid, lp, nwork, out):
+    """:func:`_run` over the chunks [bounds[c], bounds[c + 1]) in one call (no progress
+    bar: a call from Python that passes the law costs about 0.3 ms). Returns (edges, t)."""
+    edges = 0
+    t = 0.0
+    for c in range(bounds.size - 1):
+        b0 = bounds[c]
+        e, t = _run(y, b0 * dt, bounds[c + 1] - b0, dt, p, modes, law, grid, lp, nwork, out, b0)
+        edges += e
+    return edges, t
+
+
+@njit(_I8(_A1, _F8, _A1, _A2, LAW_TYPE, _A1, _A1, _I8, _A2, _I8), cache=True)
+def _record(y, t, p, modes, law, grid, lp, nwork, out, col):
+    """Store the outputs of state y at time t in column ``col``; returns the edge flag."""
+    work = np.empty(nwork)
+    xc, ur, delta = _position(t, y, p, modes)
+    f, flag = law(xc, delta, grid, lp, work)
+    _store(out, col, f, y, ur, delta)
     return flag
 
 
@@ -271,21 +310,81 @@ def _check_choice(name, value, choices):
     return value
 
 
-def _initial_approach(kind, xc, grid, prm, load):
+@dataclass(frozen=True)
+class InteractionOptions:
+    """Numerical and model choices of an interaction run (:func:`simulate`).
+
+    Attributes
+    ----------
+    contact : str, default "mattress"
+        Contact law at every step, one of :func:`filters.interaction.contact.contacts`:
+        ``"hertz"`` or a registered model tagged ``time_domain`` (``"mattress"``,
+        ``"window"``). The seed's run (b) is ``"mattress"``; run (a) is ``"hertz"`` with
+        ``prefilter="mattress"``.
+    prefilter : str or None, default "mattress"
+        Quasi-static contact filter applied once to the roughness before a ``"hertz"``
+        run (its ``equivalent_roughness``; one of
+        :func:`filters.interaction.contact.prefilters`); None feeds raw roughness.
+        Ignored for the other laws (they filter in the loop).
+    duration : float or None, default None
+        Simulated time [s], > 0; None runs until the window reaches the profile end.
+    sample_rate : float, default 40e3
+        1 / dt [Hz], in [10 kHz, 100 MHz] (10 kHz resolves 5 kHz with RK4).
+    window : float, default 4
+        Half-length of the roughness kept on either side of the wheel, a'/a, in
+        [1.5, 20] (mattress springs; also the margin at the profile ends for every law,
+        so that runs with different laws cover the same span). The default 4 holds the
+        contact up to about 60 times the static load (a grows as F^(1/3)).
+    chunks : int, default 50
+        Number of compiled chunks the run is cut into (progress granularity), >= 1.
+    record_states : bool, default False
+        Also keep the full state (u_w, u_w', u_c, u_c', q_1, q_1', ...) at every step
+        in ``InteractionResult.states``.
+
+    Examples
+    --------
+    >>> InteractionOptions(contact="hertz", prefilter=None).sample_rate
+    40000.0
+    """
+
+    contact: str = "mattress"
+    prefilter: str | None = "mattress"
+    duration: float | None = None
+    sample_rate: float = 40e3
+    window: float = 4.0
+    chunks: int = 50
+    record_states: bool = False
+
+    def __post_init__(self) -> None:
+        _check_choice("contact", self.contact, contacts())
+        if self.prefilter is not None:
+            _check_choice("prefilter", self.prefilter, prefilters())
+        rate = v.in_range("sample_rate", self.sample_rate, 10e3, 1e8, closed=True)
+        object.__setattr__(self, "sample_rate", rate)
+        object.__setattr__(
+            self, "window", v.in_range("window", self.window, 1.5, 20.0, closed=True)
+        )
+        if not isinstance(self.chunks, int) or self.chunks < 1:
+            raise ValueError(f"chunks must be an int >= 1, got {self.chunks!r}")
+        if self.duration is not None:
+            object.__setattr__(self, "duration", v.positive("duration", self.duration))
+
+
+def _initial_approach(law, xc, delta0, load):
     """Approach [m] carrying P0 at xc (bisection on the monotone contact law)."""
-    work = np.empty(int(2.0 * prm[7] / prm[3]) + 5)
+    work = np.empty(law.work_size)
 
     def force(d):
-        return contact_force(kind, xc, d, grid, *prm[3:10], work)[0]
+        return law.force(xc, d, work)
 
-    lo, hi = prm[9] - 0.05 * prm[9], prm[9] + 0.05 * prm[9]
-    span = prm[9]
+    lo, hi = delta0 - 0.05 * delta0, delta0 + 0.05 * delta0
+    span = delta0
     for _ in range(200):
         if force(lo) < load:
             break
         lo -= span
         span *= 2
-    span = prm[9]
+    span = delta0
     for _ in range(200):
         if force(hi) > load:
             break
@@ -305,69 +404,49 @@ def _initial_approach(kind, xc, grid, prm, load):
 
 
 def simulate(
+    scene: Scene,
     x,
     r,
     *,
     speed: float,
-    load: float,
-    contact: str = "mattress",
-    prefilter: str | None = "mattress",
-    duration: float | None = None,
-    sample_rate: float = 40e3,
-    window: float = 4.0,
+    options: InteractionOptions | None = None,
     wheel: WheelParameters | None = None,
     rail: RailModel | None = None,
     track: TrackParameters | None = None,
-    wheel_radius: float = 0.46,
-    rail_radius: float = 0.46,
     progress: bool = False,
-    chunks: int = 50,
-    record_states: bool = False,
 ) -> InteractionResult:
     """Run the wheel over a roughness profile with a contact law applied at every step.
 
+    The wheel rolls at constant speed V from the first position a' + 2 dx inside the
+    profile (a' = ``options.window`` a); the state (displacements upward from the static
+    equilibrium on a smooth rail [m], velocities [m/s], the rail's modal coordinates) is
+    advanced by RK4 at the fixed step dt = 1 / ``options.sample_rate`` [s] (module
+    docstring for the equations).
+
     Parameters
     ----------
+    scene : Scene
+        Wheel and rail radii [m], materials [Pa] and the static wheel load P0 [N] (the
+        nominal approach delta0 [m] and Hertz semi-length a [m] follow).
     x : array_like
         Uniform ascending roughness grid [m], >= 20 samples per nominal contact length
-        2a for ``contact="mattress"``.
+        2a for the mattress law.
     r : array_like
         Combined wheel + rail roughness on ``x`` [m], positive for an asperity.
     speed : float
         Train speed V [m/s], > 0.
-    load : float
-        Static wheel load P0 [N], > 0.
-    contact : {"mattress", "hertz", "window"}
-        Contact law at every step (:mod:`.contact`): the seed's run (b) is
-        ``"mattress"``; run (a) is ``"hertz"`` with ``prefilter="mattress"``.
-    prefilter : {"mattress", "window", None}
-        Quasi-static contact filter applied once to ``r`` before a ``"hertz"`` run
-        (:func:`filters.mattress.equivalent_roughness`); None feeds raw roughness.
-        Ignored for the other laws (they filter in the loop).
-    duration : float or None
-        Simulated time [s], > 0; None runs until the window reaches the profile end.
-    sample_rate : float
-        1 / dt [Hz], >= 10 kHz (resolves 5 kHz with RK4; 40 kHz default).
-    window : float
-        Half-length of the roughness kept on either side of the wheel, a'/a, in
-        [1.5, 20] (mattress springs; also the margin at the profile ends for every law,
-        so that runs with different laws cover the same span). The default 4 holds the
-        contact up to about 60 times the static load (a grows as F^(1/3)).
+    options : InteractionOptions, optional
+        Contact law, prefilter, duration [s], sample rate [Hz], window, chunks
+        (default ``InteractionOptions()``: the seed's run (b), mattress in the loop,
+        40 kHz, until the profile end).
     wheel : WheelParameters, optional
         Wheel model (default :class:`WheelParameters()`).
     rail : RailModel, optional
         Rail model (default: the fit of ``track``, :func:`default_rail_model`).
     track : TrackParameters, optional
         Track whose receptance the default rail model fits.
-    wheel_radius, rail_radius : float
-        Wheel rolling radius and rail head radius [m], > 0.
     progress : bool
         Show a tqdm progress bar.
-    chunks : int
-        Number of compiled chunks the run is cut into (progress granularity), >= 1.
-    record_states : bool
-        Also keep the full state (u_w, u_w', u_c, u_c', q_1, q_1', ...) at every step
-        in ``InteractionResult.states``.
 
     Returns
     -------
@@ -392,20 +471,16 @@ def simulate(
 
     >>> import numpy as np
     >>> x = np.arange(0, 2000) * 2e-4
-    >>> res = simulate(x, np.zeros(x.size), speed=10.0, load=25e3, contact="hertz",
-    ...                prefilter=None, duration=0.01)
+    >>> opts = InteractionOptions(contact="hertz", prefilter=None, duration=0.01)
+    >>> res = simulate(Scene(load=25e3), x, np.zeros(x.size), speed=10.0, options=opts)
     >>> bool(np.allclose(res.contact_force, 25e3, rtol=1e-9))
     True
     """
+    scene = v.scene(scene)
     v.positive("speed", speed)
-    v.positive("load", load)
-    _check_choice("contact", contact, CONTACTS)
-    if prefilter is not None:
-        _check_choice("prefilter", prefilter, {"mattress", "window"})
-    v.in_range("sample_rate", sample_rate, 10e3, 1e8, closed=True)
-    v.in_range("window", window, 1.5, 20.0, closed=True)
-    if not isinstance(chunks, int) or chunks < 1:
-        raise ValueError(f"chunks must be an int >= 1, got {chunks!r}")
+    options = InteractionOptions() if options is None else options
+    if not isinstance(options, InteractionOptions):
+        raise TypeError(f"options must be InteractionOptions, got {type(options).__name__}")
     x, r, dx = v.profile(x, r)
     wheel = wheel or WheelParameters()
     if not isinstance(wheel, WheelParameters):
@@ -413,8 +488,8 @@ def simulate(
     rail = rail or default_rail_model(track)
     if not isinstance(rail, RailModel):
         raise TypeError(f"rail must be a RailModel, got {type(rail).__name__}")
-    scene = Scene(wheel_radius=wheel_radius, rail_radius=rail_radius, load=load)
-    a0, d0 = scene.semi_length, scene.approach
+    contact, window, sample_rate = options.contact, options.window, options.sample_rate
+    a0, d0, load = scene.semi_length, scene.approach, scene.load
     half = window * a0
     x_first, x_last = x[0] + half + 2 * dx, x[-1] - half - 2 * dx
     if x_last <= x_first:
@@ -422,56 +497,23 @@ def simulate(
             f"profile too short: length {x[-1] - x[0]:.4g} m, the window needs {2 * half:.4g} m"
         )
     t_max = (x_last - x_first) / speed
-    if duration is None:
-        duration = t_max
-    else:
-        v.positive("duration", duration)
-        if duration > t_max * (1 + 1e-12):
-            raise ValueError(
-                f"duration must be <= {t_max:.6g} s (the profile, less the window at each end, "
-                f"lasts that long at {speed:g} m/s), got {duration!r}"
-            )
+    duration = t_max if options.duration is None else options.duration
+    if duration > t_max * (1 + 1e-12):
+        raise ValueError(
+            f"duration must be <= {t_max:.6g} s (the profile, less the window at each end, "
+            f"lasts that long at {speed:g} m/s), got {duration!r}"
+        )
     dt = 1.0 / sample_rate
     n_steps = int(math.floor(duration / dt + 1e-9))
     if n_steps < 1:
         raise ValueError(f"duration {duration!r} s is shorter than one time step {dt:g} s")
 
-    kind = CONTACTS[contact]
-    used_prefilter = prefilter if contact == "hertz" else None
-    if contact == "mattress":
-        v.sampling(dx, a0)
-    from .. import mattress as _mattress
-
-    mp = _mattress.parameters(scene)
-    if contact == "hertz":
-        if used_prefilter is None:
-            grid, g0 = r.copy(), x[0]
-        else:
-            from .. import window as _window
-
-            model = _mattress if used_prefilter == "mattress" else _window
-            m_half = 1.5 * a0
-            i0 = int(math.ceil((m_half - 1e-12) / dx))
-            pos = x[i0 : x.size - i0]
-            grid = np.ascontiguousarray(model.equivalent_roughness(scene, x, r, positions=pos))
-            g0 = pos[0]
-    elif contact == "mattress":
-        grid, g0 = r.copy(), x[0]
-    else:
-        grid, g0 = running_integral(r, dx), x[0]
-    c_h = load / d0**1.5
+    used_prefilter = options.prefilter if contact == "hertz" else None
+    law = contact_law(contact, scene, x, r, half_window=half, prefilter=used_prefilter)
     prm = np.array(
         [
-            x_first - g0,
+            x_first - law.grid_start,
             speed,
-            kind,
-            dx,
-            c_h,
-            1.0 / (2.0 * mp.radius),
-            mp.stiffness * dx,
-            half,
-            a0,
-            d0,
             0.0,
             load,
             wheel.unsprung_mass,
@@ -480,12 +522,13 @@ def simulate(
             wheel.contact_mass,
         ]
     )
-    prm[10] = _initial_approach(kind, prm[0], grid, prm, load)
+    prm[2] = _initial_approach(law, prm[0], d0, load)
     modes = rail.arrays()
     y = np.zeros(4 + 2 * modes.shape[0])
-    out = np.empty((5 + (y.size if record_states else 0), n_steps + 1))
+    out = np.empty((5 + (y.size if options.record_states else 0), n_steps + 1))
+    kernel = (law.kernel, law.grid, law.params, law.work_size)
 
-    bounds = np.linspace(0, n_steps, min(chunks, n_steps) + 1).astype(int)
+    bounds = np.linspace(0, n_steps, min(options.chunks, n_steps) + 1).astype(np.int64)
     bar = None
     if progress:
         from tqdm import tqdm
@@ -494,12 +537,14 @@ def simulate(
     edges = 0
     t = 0.0
     start = _time.perf_counter()
-    for b0, b1 in zip(bounds[:-1], bounds[1:], strict=True):
-        e, t = _run(y, b0 * dt, int(b1 - b0), dt, prm, modes, grid, out, int(b0))
-        edges += e
-        if bar is not None:
+    if bar is None:
+        edges, t = _run_chunks(y, bounds, dt, prm, modes, *kernel, out)
+    else:
+        for b0, b1 in zip(bounds[:-1], bounds[1:], strict=True):
+            e, t = _run(y, b0 * dt, int(b1 - b0), dt, prm, modes, *kernel, out, int(b0))
+            edges += e
             bar.update(int(b1 - b0))
-    edges += _record(y, n_steps * dt, prm, modes, grid, out, n_steps)
+    edges += _record(y, n_steps * dt, prm, modes, *kernel, out, n_steps)
     wall = _time.perf_counter() - start
     if bar is not None:
         bar.close()
@@ -533,9 +578,9 @@ def simulate(
         loss_of_contact=float(np.mean(f <= 0.0)),
         wall_time=wall,
         scene=scene,
-        input_position=g0 + dx * np.arange(grid.size) if contact != "window" else x,
-        input_roughness=grid if contact != "window" else r,
-        states=out[5:].copy() if record_states else None,
+        input_position=law.input_position,
+        input_roughness=law.input_roughness,
+        states=out[5:].copy() if options.record_states else None,
     )
 
 
@@ -573,7 +618,8 @@ def band_spectra(result: InteractionResult, *, centres=None, start: float = 0.0)
     >>> import numpy as np
     >>> x = np.arange(0, 4000) * 2e-4
     >>> r = 1e-7 * np.cos(2 * np.pi * x / 0.02)
-    >>> res = simulate(x, r, speed=20.0, load=25e3, contact="hertz", prefilter=None)
+    >>> opts = InteractionOptions(contact="hertz", prefilter=None)
+    >>> res = simulate(Scene(load=25e3), x, r, speed=20.0, options=opts)
     >>> b = band_spectra(res, centres=[1000.0])
     >>> b.frequency.tolist()
     [1000.0]
@@ -676,7 +722,8 @@ def write_csv(
     --------
     >>> import tempfile
     >>> x = np.arange(0, 3000) * 2e-4
-    >>> res = simulate(x, np.zeros(x.size), speed=10.0, load=25e3, duration=0.01)
+    >>> opts = InteractionOptions(duration=0.01)
+    >>> res = simulate(Scene(load=25e3), x, np.zeros(x.size), speed=10.0, options=opts)
     >>> with tempfile.TemporaryDirectory() as d:
     ...     paths = write_csv(res, d, spectra=band_spectra(res, centres=[1000.0]))
     ...     [p.name for p in paths], paths[0].read_text().splitlines()[3][:23]

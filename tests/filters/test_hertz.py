@@ -180,3 +180,20 @@ def test_scene_is_frozen_and_derives():
     t = s.with_approach(40e-6)
     assert t.rail_radius == 0.3 and t.approach == 40e-6
     assert_allclose(s.contact_modulus, 0.5 * 210e9 / (1 - 0.09), rtol=1e-15)
+
+
+def test_time_domain_law_is_the_point_hertz_spring():
+    """The Hertz time-domain law shall give C_H (delta + q(x_c))^(3/2), C_H = P0/delta0^1.5
+    (seed Eq. 3), with q linearly interpolated between its samples, and 0 N without
+    contact."""
+    from filters.hertz import time_domain_law
+
+    s = Scene(load=25e3)
+    x = np.arange(200) * 2e-4
+    q = 1e-6 * np.cos(2 * np.pi * x / 0.01)
+    law = time_domain_law(s, x, q)
+    c_h = s.load / s.approach**1.5
+    xc = 57.3 * 2e-4
+    qi = np.interp(xc, x, q)
+    assert_allclose(law.force(xc, s.approach), c_h * (s.approach + qi) ** 1.5, rtol=1e-13)
+    assert law.force(xc, -1e-5) == 0.0

@@ -371,3 +371,40 @@ def test_default_positions_are_admissible_samples():
     keep = (x >= x[0] + 2 * A_SEMI) & (x <= x[-1] - 2 * A_SEMI)
     assert_allclose(res.positions, x[keep], rtol=0, atol=0, err_msg="default positions")
     assert res.success and np.all(res.iterations >= 1)
+
+
+# --- time-domain law ---------------------------------------------------------------------
+
+
+def test_time_domain_law_is_eq12_at_the_samples():
+    """The mattress's time-domain law shall give, with the wheel on a roughness sample, the
+    force of the independent Eq. 12 sum over the same springs (|x'| <= a') to 1e-12
+    relative; between samples the springs move with the wheel, so a smooth rail gives the
+    same force at every position (to rounding)."""
+    rng = np.random.default_rng(7)
+    x = grid(1200)
+    r = np.convolve(rng.normal(0, 2e-6, x.size), np.ones(5) / 5, mode="same")
+    half = 4 * A_SEMI
+    law = mattress.time_domain_law(SCENE, x, r, half_window=half)
+    p = mattress.parameters(SCENE)
+    for j in (500, 600, 777):
+        ref = brute_force(
+            x, r, x[j], radius_m=p.radius, k=p.stiffness, half_window=half, approach=D0
+        )
+        assert_allclose(law.force(x[j] - x[0], D0), ref, rtol=1e-12, atol=0, err_msg=str(j))
+    smooth = mattress.time_domain_law(SCENE, x, np.zeros(x.size), half_window=half)
+    f = [smooth.force(xc, D0) for xc in (0.03, 0.03 + 0.3 * DX, 0.03 + 0.71 * DX)]
+    assert_allclose(f, f[0], rtol=1e-13, atol=0)
+    assert f[0] == pytest.approx(SCENE.load, rel=1e-3)  # the sampled model's offset
+
+
+def test_time_domain_law_flags_the_window_end_and_checks_sampling():
+    """The law shall flag a contact reaching its window end, and refuse a grid with fewer
+    than 20 samples per contact length (ResolutionError)."""
+    x = grid(1200)
+    law = mattress.time_domain_law(SCENE, x, np.zeros(x.size), half_window=1.2 * A_SEMI)
+    work = np.empty(law.work_size)
+    assert law.kernel(0.03, D0, law.grid, law.params, work)[1] == 0
+    assert law.kernel(0.03, 2 * D0, law.grid, law.params, work)[1] == 1
+    with pytest.raises(ResolutionError):
+        mattress.time_domain_law(SCENE, grid(100, 1e-3), np.zeros(100), half_window=0.02)

@@ -220,3 +220,18 @@ def test_semi_length_used_is_the_scene_hertz_length():
     assert math.isclose(A_SEMI, 5.307e-3, rel_tol=2e-4)
     g = window.transfer(SCENE, 4 * 5.307e-3)
     assert math.isclose(g, 2 / math.pi, rel_tol=1e-3)
+
+
+def test_time_domain_law_on_a_uniform_lift_is_hertz():
+    """The window's time-domain law shall give the Hertz law P0 ((delta0 + h)/delta0)^(3/2)
+    (seed Eq. 3) on a rail lifted uniformly by h, at any wheel position, to 1e-12, and 0 N
+    once the rail is lower than the approach."""
+    x = grid(2001)
+    d0, p0 = SCENE.approach, SCENE.load
+    for h in (0.0, 1e-6, -5e-6):
+        law = window.time_domain_law(SCENE, x, np.full(x.size, h), half_window=4 * A_SEMI)
+        for xc in (0.03, 0.0312345):
+            want = p0 * ((d0 + h) / d0) ** 1.5
+            assert_allclose(law.force(xc, d0), want, rtol=1e-12, atol=0, err_msg=f"{h}, {xc}")
+    law = window.time_domain_law(SCENE, x, np.full(x.size, -2 * d0), half_window=4 * A_SEMI)
+    assert law.force(0.03, d0) == 0.0

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from filters import Scene, measured
-from filters.interaction import band_spectra, case_profile, simulate
+from filters.interaction import InteractionOptions, band_spectra, case_profile, simulate
 from reports import demo, figures, profile_figures
 
 plt = pytest.importorskip("matplotlib.pyplot")
@@ -14,7 +14,13 @@ def test_interaction_plot_has_four_panels_and_saves(tmp_path):
     """The interaction plot shall draw force and displacements against time and their band
     spectra (four panels) and save the PNG."""
     c = case_profile("block_braked", duration=0.05)
-    res = simulate(c.x, c.r, speed=c.speed, load=c.load, contact="mattress", duration=0.04)
+    res = simulate(
+        Scene(load=c.load),
+        c.x,
+        c.r,
+        speed=c.speed,
+        options=InteractionOptions(contact="mattress", duration=0.04),
+    )
     fig = profile_figures.plot_interaction(
         res, tmp_path / "a.png", spectra=band_spectra(res, centres=[500.0])
     )

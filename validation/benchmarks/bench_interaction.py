@@ -19,11 +19,13 @@ _COLD = """
 import time
 import numpy as np
 t = time.perf_counter()
-from filters.interaction import simulate
+from filters import Scene
+from filters.interaction import InteractionOptions, simulate
 x = np.arange(3000) * 2e-4
 r = 1e-6 * np.cos(2 * np.pi * x / 0.03)
 for c in ("hertz", "mattress", "window"):
-    simulate(x, r, speed=20.0, load=25e3, contact=c, duration=0.005)
+    opts = InteractionOptions(contact=c, duration=0.005)
+    simulate(Scene(load=25e3), x, r, speed=20.0, options=opts)
 print(time.perf_counter() - t)
 """
 
@@ -111,17 +113,17 @@ def run(
         (simulated s per wall s of run (b)), steps.
     """
     from filters import mattress
-    from filters.interaction import case_profile, simulate
+    from filters.interaction import InteractionOptions, case_profile, simulate
     from filters.scene import Scene
 
     c = case_profile("block_braked", duration=duration + 0.02)
-    kw = dict(speed=c.speed, load=c.load, sample_rate=sample_rate, duration=duration)
+    scene = Scene(load=c.load)
+    opts = dict(sample_rate=sample_rate, duration=duration)
     t0 = time.perf_counter()
     small = case_profile("block_braked", duration=0.02)
     for contact in ("hertz", "mattress", "window"):
-        simulate(
-            small.x, small.r, speed=small.speed, load=small.load, contact=contact, duration=0.005
-        )
+        tiny = InteractionOptions(contact=contact, duration=0.005)
+        simulate(Scene(load=small.load), small.x, small.r, speed=small.speed, options=tiny)
     compile_s = time.perf_counter() - t0
 
     def best(fn):
@@ -131,8 +133,6 @@ def run(
             out = res if out is None or res[0] < out[0] else out
         return out
 
-    scene = Scene(load=c.load)
-
     def prefilter():
         t = time.perf_counter()
         mattress.equivalent_roughness(scene, c.x, c.r)
@@ -140,17 +140,21 @@ def run(
 
     pre = best(prefilter)[0]
 
+    def sim(contact, **kw):
+        options = InteractionOptions(contact=contact, **opts, **kw)
+        return simulate(scene, c.x, c.r, speed=c.speed, options=options)
+
     def run_a():
         t = time.perf_counter()
-        res = simulate(c.x, c.r, contact="hertz", prefilter="mattress", **kw)
+        res = sim("hertz", prefilter="mattress")
         return (res.wall_time, time.perf_counter() - t, res)
 
     def run_b():
-        res = simulate(c.x, c.r, contact="mattress", **kw)
+        res = sim("mattress")
         return (res.wall_time, res)
 
     def run_c():
-        res = simulate(c.x, c.r, contact="window", **kw)
+        res = sim("window")
         return (res.wall_time, res)
 
     import os

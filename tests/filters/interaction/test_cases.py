@@ -7,6 +7,7 @@ import pytest
 from numpy.testing import assert_allclose
 
 from filters import bands
+from filters.interaction import InteractionOptions
 from filters.interaction.cases import (
     CORRUGATION_LEVEL,
     CORRUGATION_WAVELENGTH,
@@ -54,7 +55,7 @@ def test_dipped_joint_case_is_eq16():
 
 def test_simulate_case_and_bad_name():
     """simulate_case shall run a case; an unknown name shall raise ValueError naming it."""
-    res = simulate_case("corrugated", duration=0.01, contact="hertz")
+    res = simulate_case("corrugated", options=InteractionOptions(duration=0.01, contact="hertz"))
     assert res.duration == pytest.approx(0.01)
     with pytest.raises(ValueError, match="flat_wheel"):
         case_profile("flat_wheel")

@@ -10,6 +10,7 @@ from numpy.testing import assert_allclose
 
 from filters.errors import ContactEdgeError, ResolutionError
 from filters.interaction import (
+    InteractionOptions,
     RailModel,
     WheelParameters,
     band_spectra,
@@ -44,7 +45,13 @@ def test_linear_limit_hertz(wavelength):
     v, amp, dx = 100 / 3.6, 1e-8, 2e-4
     x = np.arange(int((0.25 * v + 0.05) / dx)) * dx
     r = amp * np.cos(2 * np.pi * x / wavelength)
-    res = simulate(x, r, speed=v, load=LOAD, contact="hertz", prefilter=None, duration=0.25)
+    res = simulate(
+        Scene(load=LOAD),
+        x,
+        r,
+        speed=v,
+        options=InteractionOptions(contact="hertz", prefilter=None, duration=0.25),
+    )
     got = _harmonic(res, wavelength, 0.1) / amp
     ref = linear_force(v / wavelength, load=LOAD)[0]
     assert_allclose(abs(got), abs(ref), rtol=2e-3, atol=0, err_msg="amplitude")
@@ -59,7 +66,13 @@ def test_linear_limit_mattress():
     v, amp, dx, lam = 100 / 3.6, 1e-8, 2e-4, 0.03
     x = np.arange(int((0.25 * v + 0.05) / dx)) * dx
     r = amp * np.cos(2 * np.pi * x / lam)
-    res = simulate(x, r, speed=v, load=LOAD, contact="mattress", duration=0.25)
+    res = simulate(
+        Scene(load=LOAD),
+        x,
+        r,
+        speed=v,
+        options=InteractionOptions(contact="mattress", duration=0.25),
+    )
     scene = Scene(load=LOAD)
     mp = mattress_parameters(scene)
     n = int(4.0 * scene.semi_length / dx + 1e-9)
@@ -94,7 +107,13 @@ def test_time_step_convergence_order(contact):
     f = []
     for fs in rates:
         res = simulate(
-            x, r, speed=v, load=LOAD, contact=contact, prefilter=None, sample_rate=fs, duration=0.02
+            Scene(load=LOAD),
+            x,
+            r,
+            speed=v,
+            options=InteractionOptions(
+                contact=contact, prefilter=None, sample_rate=fs, duration=0.02
+            ),
         )
         f.append(res.contact_force[:: int(fs / 40e3)])
     diffs = np.array([np.max(np.abs(f[i] - f[i + 1])) for i in range(3)])
@@ -124,16 +143,15 @@ def test_energy_balance_undamped():
         return np.where((u > 0) & (u < 1), np.pi * h / ell * np.sin(2 * np.pi * u), 0.0)
 
     res = simulate(
+        Scene(load=LOAD),
         x,
         bump(x),
         speed=v,
-        load=LOAD,
-        contact="hertz",
-        prefilter=None,
-        sample_rate=160e3,
+        options=InteractionOptions(
+            contact="hertz", prefilter=None, sample_rate=160e3, record_states=True
+        ),
         wheel=wheel,
         rail=rail,
-        record_states=True,
     )
     assert res.loss_of_contact > 0  # the bump makes the wheel jump: nonlinear case
     y = res.states
@@ -175,7 +193,13 @@ def test_energy_balance_undamped():
 def test_smooth_rail_keeps_static_load(contact):
     """On a smooth rail every contact law shall keep the static load to 1e-6 N."""
     x = np.arange(3000) * 2e-4
-    res = simulate(x, np.zeros(x.size), speed=30.0, load=LOAD, contact=contact, duration=0.01)
+    res = simulate(
+        Scene(load=LOAD),
+        x,
+        np.zeros(x.size),
+        speed=30.0,
+        options=InteractionOptions(contact=contact, duration=0.01),
+    )
     assert_allclose(res.contact_force, LOAD, rtol=0, atol=1e-6)
 
 
@@ -183,15 +207,29 @@ def test_window_too_small_raises_edge_error():
     """A mattress window too short for the dipped-joint impact shall raise ContactEdgeError."""
     c = case_profile("dipped_joint")
     with pytest.raises(ContactEdgeError, match="window"):
-        simulate(c.x, c.r, speed=c.speed, load=c.load, contact="mattress", window=1.5)
+        simulate(
+            Scene(load=c.load),
+            c.x,
+            c.r,
+            speed=c.speed,
+            options=InteractionOptions(contact="mattress", window=1.5),
+        )
 
 
 def test_dipped_joint_loses_contact_and_spectra():
     """At 100 km/h the 3 mm dipped joint shall make the wheel lose contact (seed 5.3) and
     the prefiltered-Hertz and mattress runs shall agree within 1 dB below 1 kHz."""
     c = case_profile("dipped_joint")
-    ra = simulate(c.x, c.r, speed=c.speed, load=c.load, contact="hertz", prefilter="mattress")
-    rb = simulate(c.x, c.r, speed=c.speed, load=c.load, contact="mattress")
+    ra = simulate(
+        Scene(load=c.load),
+        c.x,
+        c.r,
+        speed=c.speed,
+        options=InteractionOptions(contact="hertz", prefilter="mattress"),
+    )
+    rb = simulate(
+        Scene(load=c.load), c.x, c.r, speed=c.speed, options=InteractionOptions(contact="mattress")
+    )
     assert ra.loss_of_contact > 0 and rb.loss_of_contact > 0
     sa, sb = band_spectra(ra), band_spectra(rb)
     low = sa.frequency < 1000
@@ -203,18 +241,26 @@ def test_bad_input():
     x = np.arange(3000) * 2e-4
     r = np.zeros(x.size)
     with pytest.raises(ValueError, match="speed"):
-        simulate(x, r, speed=-1.0, load=LOAD)
+        simulate(Scene(load=LOAD), x, r, speed=-1.0)
     with pytest.raises(ValueError, match="contact"):
-        simulate(x, r, speed=10.0, load=LOAD, contact="boussinesq")
+        simulate(
+            Scene(load=LOAD), x, r, speed=10.0, options=InteractionOptions(contact="boussinesq")
+        )
     with pytest.raises(ValueError, match="duration"):
-        simulate(x, r, speed=10.0, load=LOAD, duration=10.0)
+        simulate(Scene(load=LOAD), x, r, speed=10.0, options=InteractionOptions(duration=10.0))
     with pytest.raises(ValueError, match="sample_rate"):
-        simulate(x, r, speed=10.0, load=LOAD, sample_rate=1e3)
+        simulate(Scene(load=LOAD), x, r, speed=10.0, options=InteractionOptions(sample_rate=1e3))
     with pytest.raises(ResolutionError):
         xc = np.arange(300) * 2e-3
-        simulate(xc, np.zeros(xc.size), speed=10.0, load=LOAD, contact="mattress")
+        simulate(
+            Scene(load=LOAD),
+            xc,
+            np.zeros(xc.size),
+            speed=10.0,
+            options=InteractionOptions(contact="mattress"),
+        )
     with pytest.raises(TypeError, match="rail"):
-        simulate(x, r, speed=10.0, load=LOAD, rail="stiff")
+        simulate(Scene(load=LOAD), x, r, speed=10.0, rail="stiff")
 
 
 def test_files_and_cli(tmp_path):
@@ -222,7 +268,13 @@ def test_files_and_cli(tmp_path):
     exactly (10 significant digits); the CLI without a plot callback shall write both files
     and no PNG (the application's plot: tests/reports/test_cli.py)."""
     c = case_profile("block_braked", duration=0.05)
-    res = simulate(c.x, c.r, speed=c.speed, load=c.load, contact="mattress", duration=0.04)
+    res = simulate(
+        Scene(load=c.load),
+        c.x,
+        c.r,
+        speed=c.speed,
+        options=InteractionOptions(contact="mattress", duration=0.04),
+    )
     p_time, p_bands = write_csv(res, tmp_path, spectra=band_spectra(res, centres=[500.0]))
     lines = p_time.read_text().splitlines()
     header = next(ln for ln in lines if not ln.startswith("#")).split(",")
@@ -265,7 +317,9 @@ def test_linear_limit_window():
     v, amp, dx, lam = 100 / 3.6, 1e-8, 2e-4, 0.02
     x = np.arange(int((0.25 * v + 0.05) / dx)) * dx
     r = amp * np.cos(2 * np.pi * x / lam)
-    res = simulate(x, r, speed=v, load=LOAD, contact="window", duration=0.25)
+    res = simulate(
+        Scene(load=LOAD), x, r, speed=v, options=InteractionOptions(contact="window", duration=0.25)
+    )
     ka = 2 * np.pi * Scene(load=LOAD).semi_length / lam
     ref = linear_force(v / lam, load=LOAD)[0] * np.sin(ka) / ka
     got = _harmonic(res, lam, 0.1) / amp
@@ -328,7 +382,13 @@ def test_too_long_time_step_raises_convergence_error():
     x = np.arange(6000) * 2e-4
     r = 1e-6 * np.cos(2 * np.pi * x / 0.03)
     with pytest.raises(ConvergenceError, match="sample_rate"):
-        simulate(x, r, speed=20.0, load=LOAD, contact="hertz", prefilter=None, sample_rate=10e3)
+        simulate(
+            Scene(load=LOAD),
+            x,
+            r,
+            speed=20.0,
+            options=InteractionOptions(contact="hertz", prefilter=None, sample_rate=10e3),
+        )
 
 
 def test_window_prefilter_matches_window_in_the_loop_at_small_amplitude():
@@ -338,8 +398,16 @@ def test_window_prefilter_matches_window_in_the_loop_at_small_amplitude():
     v, amp, dx, lam = 20.0, 1e-8, 2e-4, 0.02
     x = np.arange(int((0.1 * v + 0.05) / dx)) * dx
     r = amp * np.cos(2 * np.pi * x / lam)
-    ra = simulate(x, r, speed=v, load=LOAD, contact="hertz", prefilter="window", duration=0.1)
-    rc = simulate(x, r, speed=v, load=LOAD, contact="window", duration=0.1)
+    ra = simulate(
+        Scene(load=LOAD),
+        x,
+        r,
+        speed=v,
+        options=InteractionOptions(contact="hertz", prefilter="window", duration=0.1),
+    )
+    rc = simulate(
+        Scene(load=LOAD), x, r, speed=v, options=InteractionOptions(contact="window", duration=0.1)
+    )
     scale = np.ptp(rc.contact_force)
     assert scale > 1.0
     assert_allclose(ra.contact_force, rc.contact_force, rtol=0, atol=1e-3 * scale)
@@ -355,7 +423,56 @@ def test_small_amplitude_linearity(scale, seed):
 
     x = np.arange(6000) * 2e-4
     r = 1e-3 * random_from_spectrum(x, spectrum="wheel_cast_iron_block", seed=seed)
-    base = simulate(x, r, speed=20.0, load=LOAD, contact="mattress", duration=0.03)
-    scaled = simulate(x, scale * r, speed=20.0, load=LOAD, contact="mattress", duration=0.03)
+    base = simulate(
+        Scene(load=LOAD),
+        x,
+        r,
+        speed=20.0,
+        options=InteractionOptions(contact="mattress", duration=0.03),
+    )
+    scaled = simulate(
+        Scene(load=LOAD),
+        x,
+        scale * r,
+        speed=20.0,
+        options=InteractionOptions(contact="mattress", duration=0.03),
+    )
     d0, d1 = base.contact_force - LOAD, scaled.contact_force - LOAD
     assert_allclose(d1, scale * d0, rtol=0, atol=1e-3 * scale * np.ptp(d0))
+
+
+def test_contact_laws_come_from_the_registry(monkeypatch):
+    """The contact laws shall be "hertz" and the registered models tagged time_domain, each
+    law taken from its model's module: a model registered under another name with that tag
+    becomes a contact law and a prefilter, and runs like the model it points to."""
+    from filters import models
+    from filters.interaction import contact
+
+    assert contact.contacts() == ("hertz", *models.names(time_domain=True))
+    entry = models.ModelInfo(
+        "window_copy", "filters.window", "copy", True, "one", False, True, 1e-6, True
+    )
+    monkeypatch.setitem(models.MODELS, "window_copy", entry)
+    assert "window_copy" in contact.contacts() and "window_copy" in contact.prefilters()
+    x = np.arange(4000) * 2e-4
+    r = 1e-6 * np.cos(2 * np.pi * x / 0.03)
+    runs = [
+        simulate(
+            Scene(load=LOAD), x, r, speed=20.0, options=InteractionOptions(contact=c, duration=0.01)
+        )
+        for c in ("window", "window_copy")
+    ]
+    assert np.array_equal(runs[0].contact_force, runs[1].contact_force)
+    with pytest.raises(ValueError, match="contact must be one of"):
+        InteractionOptions(contact="remington")  # no time-domain law
+
+
+def test_progress_bar_does_not_change_the_run(capsys):
+    """A run with a progress bar (one compiled call per chunk) shall equal the run without
+    (all chunks in one compiled call) bit for bit, states included."""
+    c = case_profile("corrugated", duration=0.06)
+    opts = InteractionOptions(duration=0.05, record_states=True, chunks=7)
+    a = simulate(Scene(load=c.load), c.x, c.r, speed=c.speed, options=opts)
+    b = simulate(Scene(load=c.load), c.x, c.r, speed=c.speed, options=opts, progress=True)
+    assert np.array_equal(a.contact_force, b.contact_force)
+    assert np.array_equal(a.states, b.states)
