@@ -148,20 +148,10 @@ def test_matches_brute_force_on_random_roughness():
     kw = {"radius_m": p.radius, "k": p.stiffness, "half_window": 1.5 * A_SEMI}
     q_ref = [D0 - brute_force(x, r, c, load=SCENE.load, **kw) for c in xc]
     f_ref = [brute_force(x, r, c, approach=D0, **kw) for c in xc]
-    assert_allclose(
-        mattress.equivalent_roughness(SCENE, x, r, positions=xc),
-        q_ref,
-        rtol=0,
-        atol=1e-13,
-        err_msg="q differs from brute force",
-    )
-    assert_allclose(
-        mattress.blocked_force(SCENE, x, r, positions=xc),
-        f_ref,
-        rtol=0,
-        atol=1e-6,
-        err_msg="blocked force differs from brute force",
-    )
+    got_q = mattress.equivalent_roughness(SCENE, x, r, positions=xc)
+    got_f = mattress.blocked_force(SCENE, x, r, positions=xc)
+    for what, got, ref, atol in (("q", got_q, q_ref, 1e-13), ("F", got_f, f_ref, 1e-6)):
+        assert_allclose(got, ref, rtol=0, atol=atol, err_msg=f"{what} differs from brute force")
 
 
 def test_small_amplitude_is_linear_window_average():
@@ -306,15 +296,7 @@ R0 = np.zeros(X.size)
 @pytest.mark.parametrize(
     ("kwargs", "exc", "match"),
     [
-        ({"x": np.where(np.arange(X.size) == 5, np.nan, X)}, ValueError, "x must be finite"),
-        ({"x": np.where(np.arange(X.size) == 5, np.inf, X)}, ValueError, "x must be finite"),
-        ({"r": np.where(np.arange(X.size) == 5, np.nan, R0)}, ValueError, "r must be finite"),
-        ({"r": np.where(np.arange(X.size) == 5, np.inf, R0)}, ValueError, "r must be finite"),
-        ({"x": X[::-1].copy()}, ValueError, "x must be strictly increasing"),
-        ({"x": X + 1e-3 * X**2}, ValueError, "x must be uniformly spaced"),
-        ({"r": R0[:-3]}, ValueError, "same length"),
         ({"r": None}, TypeError, "r must be an array"),
-        ({"positions": [X[-1] + 0.01]}, ValueError, "positions"),
         ({"positions": [X[0] + A_SEMI]}, ValueError, "positions"),  # inside a but not a'
         ({"positions": [np.inf]}, ValueError, "positions"),
         ({"x": np.arange(800) * 1e-3, "positions": [0.4]}, ResolutionError, "samples per"),
@@ -328,7 +310,8 @@ R0 = np.zeros(X.size)
     ],
 )
 def test_bad_input_raises_naming_parameter(kwargs, exc, match):
-    """Every bad input shall raise before any work, naming the parameter."""
+    """Every bad input shall raise before any work, naming the parameter (the checks every
+    model shares, of x, r, positions and the scene: validation/test_contract.py)."""
     call = {"scene": SCENE, "x": X, "r": R0, "positions": [0.02]} | kwargs
     scene, x, r = call.pop("scene"), call.pop("x"), call.pop("r")
     for fn in (mattress.equivalent_roughness, mattress.blocked_force, mattress.solve):

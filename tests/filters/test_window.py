@@ -171,16 +171,7 @@ R0 = np.zeros(X.size)
 @pytest.mark.parametrize(
     ("kwargs", "exc", "match"),
     [
-        ({"x": np.where(np.arange(X.size) == 5, np.nan, X)}, ValueError, "x must be finite"),
-        ({"x": np.where(np.arange(X.size) == 5, np.inf, X)}, ValueError, "x must be finite"),
-        ({"r": np.where(np.arange(X.size) == 5, np.nan, R0)}, ValueError, "r must be finite"),
-        ({"r": np.where(np.arange(X.size) == 5, -np.inf, R0)}, ValueError, "r must be finite"),
-        ({"x": X[::-1].copy()}, ValueError, "x must be strictly increasing"),
         ({"x": X * (1 + 0.1 * (np.arange(X.size) % 2))}, ValueError, "x must be"),
-        ({"x": X + 1e-3 * X**2}, ValueError, "x must be uniformly spaced"),
-        ({"r": R0[:-1]}, ValueError, "same length"),
-        ({"r": "rough"}, TypeError, "r must be an array"),
-        ({"positions": [-0.01]}, ValueError, "positions"),
         ({"positions": [X[-1] - 0.5 * A_SEMI]}, ValueError, "positions"),
         ({"positions": [np.nan]}, ValueError, "positions"),
         ({"x": np.arange(1001) * 1e-3, "positions": [0.5]}, ResolutionError, "samples per"),
@@ -191,7 +182,8 @@ R0 = np.zeros(X.size)
     ],
 )
 def test_bad_input_raises_naming_parameter(kwargs, exc, match):
-    """Every bad input shall raise before any work, naming the parameter."""
+    """Every bad input shall raise before any work, naming the parameter (the checks every
+    model shares, of x, r, positions and the scene: validation/test_contract.py)."""
     call = {"scene": SCENE, "x": X, "r": R0, "positions": [0.025]} | kwargs
     scene, x, r = call.pop("scene"), call.pop("x"), call.pop("r")
     with pytest.raises(exc, match=match):

@@ -1,0 +1,292 @@
+"""The contract every registered contact model keeps (filters.models), over every model.
+
+``validation`` imports ``fem``, so the finite-element model is registered here and runs
+with the others, on a coarse mesh (resolution 2: two elements per contact semi-length,
+chosen to keep its share of this file under half a minute; marked ``fem``).
+
+Scene: circular contact, R = 0.46 m, P0 = 50 kN (a = 5.31 mm, delta0 = 61.2 um,
+K = 1.22e9 N/m); profile sampled at dx = a/20 (40 samples per 2a) over +-32 a.
+
+Tolerances per model, with their reasons, are in :data:`CONTRACT`: a model registered
+without an entry there fails the tests until its contract numbers are written down.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import inspect
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+
+from filters import Scene, models
+from filters.errors import ContactLostError
+
+SCENE = Scene(wheel_radius=0.46, load=50e3)
+A = SCENE.semi_length
+D0 = SCENE.approach
+P0 = SCENE.load
+K = SCENE.stiffness
+DX = A / 20
+X = np.arange(-640, 641) * DX
+#: Wheel positions of the smooth and lifted rails (two samples, 2a apart).
+POSITIONS = np.array([0.0, 2 * A])
+#: Long-wavelength cosine of the sign test: lambda = 40 a (f_ND = 0.05), A_c = 5 um.
+WAVELENGTH, AMPLITUDE = 40 * A, 5e-6
+
+
+@dataclass(frozen=True)
+class Contract:
+    """A model's contract numbers (each tolerance with its reason in the table below).
+
+    smooth_q : float
+        |q| [in delta0] allowed on a smooth rail at constant load.
+    smooth_f : float
+        |F(delta0)/P0 - 1| allowed on a smooth rail.
+    lift : float
+        Uniform lift h of the rail [in delta0] for the lift tests.
+    slope : float
+        Expected (F(h) - F(0)) / (K h): 1 for a model that keeps the Hertz stiffness K.
+    slope_rtol : float
+        Relative tolerance on it.
+    lost : {"tension", "zero", "residue", "raises"}
+        Blocked force with the rail lowered by 2 delta0 below the wheel (no contact
+        anywhere at delta0): "tension" F = P0 - 2 K delta0 = -2 P0 exactly (a linear
+        model allows tension), "zero" exactly 0 N, "residue" |F| <= 1e-9 P0 (a
+        numerical residue, not an error), "raises" ContactLostError.
+    options : dict
+        Keyword options of the contract runs.
+    """
+
+    smooth_q: float
+    smooth_f: float
+    lift: float
+    slope: float
+    slope_rtol: float
+    lost: str
+    options: dict = dataclasses.field(default_factory=dict)
+
+
+#: Contract numbers per registered model. Loss of contact is not yet the same for every
+#: model (issue 15 will unify it); "lost" records today's behaviour.
+CONTRACT: dict[str, Contract] = {
+    # Linear, q = mean of r over 2a: exact on constant roughness (rounding only); F = P0 + K q.
+    "window": Contract(1e-15, 1e-15, 1e-3, 1.0, 1e-12, "tension"),
+    # Linear filter |H|(k) with |H(0)| = 1: exact on constant roughness; F = P0 + K q.
+    "remington": Contract(1e-15, 1e-15, 1e-3, 1.0, 1e-12, "tension"),
+    # Sampled Eq. 12: the smooth approach and load differ from delta0, P0 by a relative
+    # O((dx/a)^2) (module docstring; 4.1e-4 and 6.3e-4 measured at dx = a/20: bound
+    # (dx/a)^2 / 2 = 1.25e-3). The sampled force is piecewise linear, slope k dx N with N
+    # the springs in contact, 2a/dx +- 1: |slope/K - 1| <= dx/(2a) = 0.025, plus the
+    # approach offset's share (2e-4); h = 1e-3 delta0 stays on one linear piece.
+    "mattress": Contract(1.25e-3, 1.25e-3, 1e-3, 1.0, 0.026, "zero"),
+    # 3-D Winkler bed matched to P0, delta0, a, b: a few parts in 1e4 of sampling offset
+    # (module docstring; 7.8e-5 and 1.6e-4 measured; bound 1e-3). Its linearised
+    # stiffness is 2 P0/delta0 = (4/3) K by construction (module docstring); the springs
+    # inside the sampled ellipse differ in number from pi a b/(dx dy) by far less than
+    # its perimeter in samples (3e-4 measured); 1 % keeps 4/3 apart from 1 by 30 tolerances.
+    "dprs": Contract(1e-3, 1e-3, 1e-3, 4.0 / 3.0, 1e-2, "zero"),
+    # Pixelated half-space at resolution 32: load errs by 0.06/res^2 = 5.9e-5 and the
+    # approach by 2/3 of that (module docstring; bound 1e-4). The stiffness of a
+    # pixelated contact moves with the cells on its edge: one ring of cells, 1/res = 3.1 %
+    # (9e-4 measured); h = 1e-3 delta0 adds a second-order 2.5e-4.
+    "boussinesq": Contract(1e-4, 1e-4, 1e-3, 1.0, 1.0 / 32.0, "zero"),
+    # Coarse FE (resolution 2): measured 3.5e-3 delta0 in q and 5.1e-3 in F on the smooth
+    # rail (the stored coarse references are finer); bound 1 %. With two elements per a
+    # a node entering contact steps the slope, so the lift is 5 % delta0 (its second-order
+    # term h/(4 delta0) = 1.25 %); measured slope 1.033, bound 5 %. Lost contact: the far
+    # field leaves a residue of 1.2e-11 N, below the ContactLostError threshold F <= 0.
+    "fem": Contract(1e-2, 1e-2, 5e-2, 1.0, 5e-2, "residue", {"resolution": 2.0, "progress": False}),
+}
+
+
+def _marks(name: str):
+    return [pytest.mark.fem] if models.info(name).module.split(".")[0] == "fem" else []
+
+
+ALL = [pytest.param(name, marks=_marks(name), id=name) for name in models.MODELS]
+
+
+def contract(name: str) -> Contract:
+    assert name in CONTRACT, f"model {name!r} is registered but has no contract numbers here"
+    return CONTRACT[name]
+
+
+@functools.cache
+def answers(name: str) -> dict[str, np.ndarray]:
+    """Both questions on the smooth and the lifted rail, and q on the cosine (cached)."""
+    mod, c = models.get_model(name), contract(name)
+    smooth, lifted = np.zeros(X.size), np.full(X.size, c.lift * D0)
+    cosine = AMPLITUDE * np.cos(2 * np.pi * X / WAVELENGTH)
+
+    def both(r):
+        q = mod.equivalent_roughness(SCENE, X, r, positions=POSITIONS, **c.options)
+        f = mod.blocked_force(SCENE, X, r, positions=POSITIONS, **c.options)
+        return np.asarray(q, dtype=float), np.asarray(f, dtype=float)
+
+    q0, f0 = both(smooth)
+    qh, fh = both(lifted)
+    qc = mod.equivalent_roughness(SCENE, X, cosine, positions=[0.0, WAVELENGTH / 2], **c.options)
+    return {"q0": q0, "f0": f0, "qh": qh, "fh": fh, "qc": np.asarray(qc, dtype=float)}
+
+
+# --- the registry entry and the module ---------------------------------------------------
+
+
+@pytest.mark.parametrize("name", ALL)
+def test_module_offers_the_interface_its_tags_promise(name):
+    """Every registered model's module shall offer equivalent_roughness and blocked_force
+    with keyword-only positions and lateral, transfer when tagged linear, and
+    time_domain_law exactly when tagged time_domain."""
+    entry, mod = models.info(name), models.get_model(name)
+    for fn in (mod.equivalent_roughness, mod.blocked_force):
+        params = inspect.signature(fn).parameters
+        assert list(params)[:3] == ["scene", "x", "r"], fn
+        for kw in ("positions", "lateral"):
+            assert params[kw].kind is inspect.Parameter.KEYWORD_ONLY, (fn, kw)
+            assert params[kw].default is None, (fn, kw)
+    assert callable(getattr(mod, "transfer", None)) == entry.linear
+    assert callable(getattr(mod, "time_domain_law", None)) == entry.time_domain
+
+
+def _fem_options_pending(name):
+    """The FE's Options record is the fem branch's work (issue 16): expected to fail here
+    until that branch is merged (strict, so the mark is noticed when it is)."""
+    mod = models.get_model(name)
+    return pytest.mark.xfail(
+        not hasattr(mod, "Options"), reason="no Options record in this module yet", strict=True
+    )
+
+
+@pytest.mark.parametrize("name", ALL)
+def test_options_record_is_exactly_the_keyword_options(name, request):
+    """Every model's Options shall be a frozen dataclass whose fields are the keyword
+    options of both calls with the same defaults; filters.models.options shall build it
+    and refuse an unknown option naming the known ones."""
+    request.applymarker(_fem_options_pending(name))
+    mod = models.get_model(name)
+    assert isinstance(mod, models.ContactModel)
+    assert dataclasses.is_dataclass(mod.Options) and mod.Options.__dataclass_params__.frozen
+    fields = {f.name: f.default for f in dataclasses.fields(mod.Options)}
+    for fn in (mod.equivalent_roughness, mod.blocked_force):
+        params = inspect.signature(fn).parameters.values()
+        if any(p.kind is inspect.Parameter.VAR_KEYWORD for p in params):
+            continue  # options passed through **options: the record is their only list
+        kw = {
+            p.name: p.default
+            for p in params
+            if p.kind is inspect.Parameter.KEYWORD_ONLY and p.name not in ("positions", "lateral")
+        }
+        assert fields == kw, fn
+    assert models.options(name) == mod.Options()
+    with pytest.raises(ValueError, match="takes no option"):
+        models.options(name, {"no_such_option": 1})
+
+
+# --- the two questions on simple rails ---------------------------------------------------
+
+
+@pytest.mark.parametrize("name", ALL)
+def test_smooth_rail_q_is_zero_and_force_is_p0(name):
+    """On a smooth rail a model shall give q ~ 0 at constant load and F(delta0) ~ P0,
+    within its tolerance (CONTRACT)."""
+    c, ans = contract(name), answers(name)
+    assert_allclose(ans["q0"], 0.0, rtol=0, atol=c.smooth_q * D0, err_msg="q on a smooth rail")
+    assert_allclose(ans["f0"], P0, rtol=c.smooth_f, atol=0, err_msg="F(delta0) on a smooth rail")
+
+
+@pytest.mark.parametrize("name", ALL)
+def test_uniform_lift_passes_whole(name):
+    """A rail lifted uniformly by h shall raise q by exactly h (the wheel rides up by h at
+    constant load: 1e-9 h, well above rounding and the iterative solvers' tolerances),
+    and the blocked force by the model's stiffness times h (CONTRACT: slope, slope_rtol)."""
+    c, ans = contract(name), answers(name)
+    h = c.lift * D0
+    assert_allclose(ans["qh"] - ans["q0"], h, rtol=1e-9, atol=0, err_msg="q(h) - q(0)")
+    assert_allclose(
+        (ans["fh"] - ans["f0"]) / (K * h), c.slope, rtol=c.slope_rtol, atol=0, err_msg="dF/(K h)"
+    )
+
+
+@pytest.mark.parametrize("name", ALL)
+def test_sign_convention_q_follows_r_at_long_wavelength(name):
+    """With the wheel on a crest of a long cosine (lambda = 40 a) q shall be positive and
+    within 10 % of the amplitude, on a trough negative (q = delta0 - delta follows r;
+    README, Definitions). The filter passes 0.996 of it there; the 10 % also holds the
+    coarse FE's smooth-rail offset (0.04 A)."""
+    q = answers(name)["qc"]
+    assert q[0] > 0.9 * AMPLITUDE and q[1] < -0.9 * AMPLITUDE, q / AMPLITUDE
+
+
+# --- bad input ---------------------------------------------------------------------------
+
+
+def _bad_calls():
+    zeros = np.zeros(X.size)
+    nan_at = np.where(np.arange(X.size) == 300, np.nan, 0.0)
+    inf_at = np.where(np.arange(X.size) == 300, -np.inf, 0.0)
+    cases = {
+        "nan-r": (SCENE, X, nan_at, [0.0], ValueError, "r must be finite"),
+        "inf-r": (SCENE, X, inf_at, [0.0], ValueError, "r must be finite"),
+        "nan-x": (SCENE, X + nan_at, zeros, [0.0], ValueError, "x must be finite"),
+        "reversed-x": (SCENE, X[::-1].copy(), zeros, [0.0], ValueError, "strictly increasing"),
+        "non-uniform-x": (SCENE, X + 1e-3 * X**2, zeros, [0.0], ValueError, "uniformly spaced"),
+        "short-r": (SCENE, X, zeros[:-3], [0.0], ValueError, "same length"),
+        "text-r": (SCENE, X, "rough", [0.0], TypeError, "r must be an array"),
+        "outside": (SCENE, X, zeros, [X[-1] + A], ValueError, "positions"),
+        "not-a-scene": ("scene", X, zeros, [0.0], TypeError, "scene"),
+    }
+    return [pytest.param(*v, id=k) for k, v in cases.items()]
+
+
+@pytest.mark.parametrize("name", ALL)
+@pytest.mark.parametrize(("scene", "x", "r", "positions", "exc", "match"), _bad_calls())
+def test_bad_input_raises_naming_it(name, scene, x, r, positions, exc, match):
+    """Non-finite roughness or grid, a reversed or non-uniform grid, roughness of another
+    length or kind, a position outside the profile or a scene that is not a Scene shall
+    raise (ValueError for a wrong value, TypeError for a wrong kind) naming the input,
+    from both questions, before any solve."""
+    mod, c = models.get_model(name), contract(name)
+    for fn in (mod.equivalent_roughness, mod.blocked_force):
+        with pytest.raises(exc, match=match):
+            fn(scene, x, r, positions=positions, **c.options)
+
+
+def test_zero_load_cannot_reach_a_model():
+    """A scene with zero (or negative, or non-finite) load or approach shall not exist, so
+    no model is ever called with one; a scene cannot be changed afterwards."""
+    for kw in (dict(load=0.0), dict(load=-1.0), dict(approach=0.0), dict(load=math.nan)):
+        with pytest.raises(ValueError, match=next(iter(kw))):
+            Scene(**kw)
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        SCENE.load = 0.0
+
+
+# --- loss of contact ---------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("name", ALL)
+def test_loss_of_contact_behaves_as_documented(name):
+    """With the rail 2 delta0 below the wheel held at delta0 (no contact anywhere) the
+    blocked force shall be what the model documents today (CONTRACT: lost; the models'
+    docstrings and filters.models say the same)."""
+    mod, c = models.get_model(name), contract(name)
+    r = np.full(X.size, -2.0 * D0)
+    call = dict(positions=[0.0], **c.options)
+    if c.lost == "raises":
+        with pytest.raises(ContactLostError):
+            mod.blocked_force(SCENE, X, r, **call)
+        return
+    f = float(mod.blocked_force(SCENE, X, r, **call)[0])
+    if c.lost == "tension":
+        assert_allclose(f, P0 - 2.0 * K * D0, rtol=1e-12, atol=0)
+        assert f < 0
+    elif c.lost == "zero":
+        assert f == 0.0
+    else:
+        assert c.lost == "residue", c.lost
+        assert abs(f) <= 1e-9 * P0, f
