@@ -22,7 +22,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from ._mattress_kernels import window_indices
+from ._mattress_kernels import count_iterations, window_indices
 
 _FAST = {"reassoc", "nsz", "arcp", "contract"}
 
@@ -147,11 +147,8 @@ def sweep(
         wv = wt[:k]
         if mode_load:
             delta, it = _solve_load(sv, wv, load / k_da, guess)
-            if it < 0:
-                flags[p] |= 8
-                it = -it
+            count_iterations(iters, flags, p, it, 8)
             guess = delta
-            iters[p] = it
         else:
             delta = delta0
         n, total = _active(sv, wv, delta)

@@ -28,6 +28,8 @@ these directly; they take float64 arrays and floats and are ``@njit(cache=True)`
     position is a good one). ``iterations`` counts force evaluations after the first;
     it is negative if the iteration cap (``len(s) + 3``) was hit, which cannot happen
     in exact arithmetic and signals a non-finite input.
+``count_iterations(iters, flags, p, it, cap_flag)``
+    Stores a sweep's iteration count, flagging the cap (negative ``it``) in ``flags``.
 ``window_indices(c, w, n) -> (first, last, clipped)``
     The samples 0 .. n-1 within ``w`` samples of the centre ``c`` (fractional), clipped
     to the profile, and whether the profile end clipped them.
@@ -65,7 +67,7 @@ from numba import njit
 
 from ._time_domain import LAW_SIGNATURE
 
-__all__ = ["force_and_slope", "solve_load", "window_indices", "moving_force"]
+__all__ = ["force_and_slope", "solve_load", "window_indices", "count_iterations", "moving_force"]
 
 # reassoc lets LLVM vectorise the reductions; inputs are validated finite upstream.
 _FAST = {"reassoc", "nsz", "arcp", "contract"}
@@ -188,6 +190,16 @@ def solve_load(s, load, k_dx, delta_guess):
 
 
 @njit(cache=True)
+def count_iterations(iters, flags, p, it, cap_flag):
+    """Store the iterations ``it`` of position ``p``; a negative count (the iteration cap
+    was hit, :func:`solve_load`) sets bit ``cap_flag`` of ``flags[p]``."""
+    if it < 0:
+        flags[p] |= cap_flag
+        it = -it
+    iters[p] = it
+
+
+@njit(cache=True)
 def window_indices(c, w, n):
     """Sample range of an integration window: (first, last, clipped).
 
@@ -261,11 +273,8 @@ def sweep(
         if mode_load:
             n, f = _fill_active_sums(rr, y[:m], sv, guess)
             delta, it, n, f = _newton(sv, target, guess, n, f)
-            if it < 0:
-                flags[p] |= 4
-                it = -it
+            count_iterations(iters, flags, p, it, 4)
             guess = delta
-            iters[p] = it
         else:
             delta = delta0
             n, f = _fill_active_sums(rr, y[:m], sv, delta)

@@ -28,6 +28,17 @@ def scene(value, name: str = "scene"):
     return value
 
 
+def choice(name: str, value, choices) -> str:
+    """Return ``value`` after checking it is one of the strings ``choices`` (listed in the
+    message in their order)."""
+    allowed = list(choices)
+    if not isinstance(value, str):
+        raise TypeError(f"{name} must be a str, one of {allowed}, got {type(value).__name__}")
+    if value not in allowed:
+        raise ValueError(f"{name} must be one of {allowed}, got {value!r}")
+    return value
+
+
 def positive(name: str, value, *, allow_zero: bool = False) -> float:
     """Return ``value`` as float after checking it is a finite real > 0."""
     if isinstance(value, bool) or not isinstance(value, Real | np.floating | np.integer):

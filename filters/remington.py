@@ -347,13 +347,7 @@ _EXTENSIONS = ("edge", "zero", "periodic")
 
 
 def _check_extension(extension) -> str:
-    if not isinstance(extension, str):
-        raise TypeError(
-            f"extension must be a str, one of {_EXTENSIONS}, got {type(extension).__name__}"
-        )
-    if extension not in _EXTENSIONS:
-        raise ValueError(f"extension must be one of {_EXTENSIONS}, got {extension!r}")
-    return extension
+    return v.choice("extension", extension, _EXTENSIONS)
 
 
 @dataclass(frozen=True)

@@ -54,20 +54,9 @@ def plot_table(table: Path) -> Path | None:
 def run_demo(out: Path, *, models: Sequence[str], scene: Scene | None = None) -> list[Path]:
     """Run the demo cases, write their tables and plots; return the files written.
 
-    Parameters
-    ----------
-    out : Path
-        Output folder (created).
-    models : sequence of str
-        Model names (keys of :data:`filters.models.MODELS`).
-    scene : Scene, optional
-        Geometry, materials and load; default ``Scene(load=50e3)`` (seed Fig. 2); see
-        :func:`filters.demo.write_tables`.
-
-    Returns
-    -------
-    list of Path
-        Each table followed by its PNG, in the order written.
+    ``out`` [folder], ``models`` and ``scene`` as :func:`filters.demo.write_tables`, which
+    computes and writes the tables; :func:`plot_table` draws each one's PNG. Returns each
+    table followed by its PNG, in the order written.
     """
     from filters import demo
 

@@ -145,40 +145,30 @@ def _run(y, t0, n_steps, dt, p, modes, law, grid, lp, nwork, out, offset):
     ``nwork`` its scratch size. Returns (edge count, t).
     """
     n = y.size
-    k1 = np.empty(n)
-    k2 = np.empty(n)
-    k3 = np.empty(n)
-    k4 = np.empty(n)
+    k = np.empty((4, n))  # the stage slopes k1 .. k4
     tmp = np.empty(n)
     work = np.empty(nwork)
     edges = 0
     t = t0
     for i in range(n_steps):
-        xc, ur, delta = _position(t, y, p, modes)
-        f, flag = law(xc, delta, grid, lp, work)
-        _derivatives(y, k1, p, modes, f)
-        _store(out, offset + i, f, y, ur, delta)
-        edges += flag
+        # stage s at t + c_s dt from y + c_s dt k_(s-1), c = (0, 1/2, 1/2, 1)
+        for s in range(4):
+            if s == 0:
+                c = 0.0
+                for j in range(n):
+                    tmp[j] = y[j]
+            else:
+                c = 1.0 if s == 3 else 0.5
+                for j in range(n):
+                    tmp[j] = y[j] + c * dt * k[s - 1, j]
+            xc, ur, delta = _position(t + c * dt, tmp, p, modes)
+            f, flag = law(xc, delta, grid, lp, work)
+            _derivatives(tmp, k[s], p, modes, f)
+            if s == 0:
+                _store(out, offset + i, f, y, ur, delta)
+            edges += flag
         for j in range(n):
-            tmp[j] = y[j] + 0.5 * dt * k1[j]
-        xc, ur, delta = _position(t + 0.5 * dt, tmp, p, modes)
-        f, flag = law(xc, delta, grid, lp, work)
-        _derivatives(tmp, k2, p, modes, f)
-        edges += flag
-        for j in range(n):
-            tmp[j] = y[j] + 0.5 * dt * k2[j]
-        xc, ur, delta = _position(t + 0.5 * dt, tmp, p, modes)
-        f, flag = law(xc, delta, grid, lp, work)
-        _derivatives(tmp, k3, p, modes, f)
-        edges += flag
-        for j in range(n):
-            tmp[j] = y[j] + dt * k3[j]
-        xc, ur, delta = _position(t + dt, tmp, p, modes)
-        f, flag = law(xc, delta, grid, lp, work)
-        _derivatives(tmp, k4, p, modes, f)
-        edges += flag
-        for j in range(n):
-            y[j] += dt / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
+            y[j] += dt / 6.0 * (k[0, j] + 2.0 * k[1, j] + 2.0 * k[2, j] + k[3, j])
         t = t0 + (i + 1) * dt
     return edges, t
 
@@ -302,14 +292,6 @@ class InteractionResult:
 
 
 # --------------------------------------------------------------------------- API
-def _check_choice(name, value, choices):
-    if not isinstance(value, str):
-        raise TypeError(f"{name} must be a str, got {type(value).__name__}")
-    if value not in choices:
-        raise ValueError(f"{name} must be one of {sorted(choices)}, got {value!r}")
-    return value
-
-
 @dataclass(frozen=True)
 class InteractionOptions:
     """Numerical and model choices of an interaction run (:func:`simulate`).
@@ -356,9 +338,9 @@ class InteractionOptions:
     record_states: bool = False
 
     def __post_init__(self) -> None:
-        _check_choice("contact", self.contact, contacts())
+        v.choice("contact", self.contact, sorted(contacts()))
         if self.prefilter is not None:
-            _check_choice("prefilter", self.prefilter, prefilters())
+            v.choice("prefilter", self.prefilter, sorted(prefilters()))
         rate = v.in_range("sample_rate", self.sample_rate, 10e3, 1e8, closed=True)
         object.__setattr__(self, "sample_rate", rate)
         object.__setattr__(

@@ -14,10 +14,6 @@ from numpy.testing import assert_allclose
 
 from filters import cli
 
-DX = 0.25e-3
-X = np.arange(4000) * DX  # 1 m
-MARGIN = 0.025  # leaves 3800 samples = 0.95 m: whole periods of 50 mm and 19 mm
-
 
 class Recorder:
     """A plot callback that records its calls (positional and keyword arguments)."""
@@ -134,40 +130,31 @@ def test_filter_dipped_joint_answers_the_load_question(tmp_path):
 # --- measured --------------------------------------------------------------------------
 
 
-def _cosines():
-    """Three lines: cosines of 50 mm with amplitudes 1, 2, 3 um and one of 19 mm."""
-    y = np.array([-8e-3, 0.0, 8e-3])
-    amps = np.array([1e-6, 2e-6, 3e-6])
-    r = amps[None, :] * np.cos(2 * np.pi * X / 0.05)[:, None]
-    r += 1e-6 * np.cos(2 * np.pi * X / 0.019)[:, None]
-    return y, amps, r
-
-
-def _write_lines(tmp_path, r, prefix="w"):
+def _write_lines(tmp_path, x, r, prefix="w"):
     paths = []
     for j in range(r.shape[1]):
         p = tmp_path / f"{prefix}{j}.txt"
         p.write_text(
-            "\n".join(f"{xi * 1e3:.6f} {ri * 1e6:.9f}" for xi, ri in zip(X, r[:, j], strict=True))
+            "\n".join(f"{xi * 1e3:.6f} {ri * 1e6:.9f}" for xi, ri in zip(x, r[:, j], strict=True))
         )
         paths.append(str(p))
     return paths
 
 
-def test_measured_writes_table_with_combined_rail(tmp_path):
+def test_measured_writes_table_with_combined_rail(tmp_path, cosine_lines):
     """The measured command shall write the band table and pass the result and its combined
     level to the plot; the combined column shall be the energy sum of the wheel and rail
     levels (to the table's 6 significant digits), and the profile-sum column the level of
     the summed lines: at 50 mm amplitudes 1+2, 2+2, 3+2 um, energy mean
     10 log10((9 + 16 + 25) / 6) dB re 1 um."""
-    y, amps, r = _cosines()
-    wheel = _write_lines(tmp_path, r, "w")
-    rail = _write_lines(tmp_path, r[:, 1:2], "r")
+    x, r = cosine_lines.x, cosine_lines.r
+    wheel = _write_lines(tmp_path, x, r, "w")
+    rail = _write_lines(tmp_path, x, r[:, 1:2], "r")
     out = tmp_path / "out"
     plot = Recorder()
     argv = ["measured", *wheel, "--lateral=-8,0,8", "--distance-unit", "mm"]
     argv += ["--displacement-unit", "um", "--models", "window,mattress", "--rail", *rail]
-    argv += ["--margin", str(MARGIN), "--out", str(out)]
+    argv += ["--margin", str(cosine_lines.margin), "--out", str(out)]
     assert run(argv, plot_measured=plot) == 0
     table = read_table(out / "measured_bands.csv")
     assert {
@@ -192,10 +179,9 @@ def test_measured_writes_table_with_combined_rail(tmp_path):
     assert_allclose(kwargs["combined"], stored, rtol=1e-5, atol=0)
 
 
-def test_measured_reports_bad_input(tmp_path, capsys):
+def test_measured_reports_bad_input(tmp_path, capsys, cosine_lines):
     """Several files without --lateral shall fail with exit status 2 and a message."""
-    y, amps, r = _cosines()
-    wheel = _write_lines(tmp_path, r[:, :2], "w")
+    wheel = _write_lines(tmp_path, cosine_lines.x, cosine_lines.r[:, :2], "w")
     argv = ["measured", *wheel, "--distance-unit", "mm", "--displacement-unit", "um"]
     assert run([*argv, "--out", str(tmp_path / "o")]) == 2
     assert "--lateral" in capsys.readouterr().err

@@ -14,7 +14,6 @@ from filters import Scene, measured
 SCENE = Scene(wheel_radius=0.46, load=50e3)
 DX = 0.25e-3
 X = np.arange(4000) * DX  # 1 m
-MARGIN = 0.025  # leaves 3800 samples = 0.95 m: whole periods of 50 mm and 19 mm
 
 
 def test_combine_levels_is_energy_sum():
@@ -37,21 +36,14 @@ def test_combine_profiles_rejects_different_grids():
         measured.combine_profiles(X[:4], np.zeros(4), X[:4] + 0.5 * DX, np.zeros(4))
 
 
-def _cosines():
-    """Three lines: cosines of 50 mm with amplitudes 1, 2, 3 um and one of 19 mm."""
-    y = np.array([-8e-3, 0.0, 8e-3])
-    amps = np.array([1e-6, 2e-6, 3e-6])
-    r = amps[None, :] * np.cos(2 * np.pi * X / 0.05)[:, None]
-    r += 1e-6 * np.cos(2 * np.pi * X / 0.019)[:, None]
-    return y, amps, r
-
-
-def test_levels_and_filter_effects_against_analytic():
+def test_levels_and_filter_effects_against_analytic(cosine_lines):
     """The input level shall be the energy mean of the lines (mean square (1+4+9)/3 um^2 / 2)
     and the window's filter effect 20 log10|sinc(2a/lambda)| (Eq. 13), within 0.01 dB, with
     the line models referred to the centre line."""
-    y, amps, r = _cosines()
-    res = measured.run_models(SCENE, X, r, lateral=y, models=["window", "dprs"], margin=MARGIN)
+    y, amps, r = cosine_lines.y, cosine_lines.amps, cosine_lines.r
+    res = measured.run_models(
+        SCENE, cosine_lines.x, r, lateral=y, models=["window", "dprs"], margin=cosine_lines.margin
+    )
     i = int(np.argmin(abs(res.wavelength - 0.05)))
     ms = np.mean(amps**2) / 2
     assert_allclose(res.input_level[i], 10 * math.log10(ms / 1e-12), atol=1e-9)

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from filters import Scene, measured
-from filters.interaction import InteractionOptions, band_spectra, case_profile, simulate
+from filters.interaction import InteractionOptions, band_spectra, simulate
 from reports import demo, figures, profile_figures
 
 plt = pytest.importorskip("matplotlib.pyplot")
@@ -13,17 +13,12 @@ plt = pytest.importorskip("matplotlib.pyplot")
 def test_interaction_plot_has_four_panels_and_saves(tmp_path):
     """The interaction plot shall draw force and displacements against time and their band
     spectra (four panels) and save the PNG."""
-    c = case_profile("block_braked", duration=0.05)
-    res = simulate(
-        Scene(load=c.load),
-        c.x,
-        c.r,
-        speed=c.speed,
-        options=InteractionOptions(contact="mattress", duration=0.04),
-    )
-    fig = profile_figures.plot_interaction(
-        res, tmp_path / "a.png", spectra=band_spectra(res, centres=[500.0])
-    )
+    x = np.arange(3000) * 2e-4
+    r = 1e-6 * np.cos(2 * np.pi * x / 0.02)
+    opts = InteractionOptions(contact="hertz", prefilter=None, duration=0.02)
+    res = simulate(Scene(load=25e3), x, r, speed=20.0, options=opts)
+    spectra = band_spectra(res, centres=[1000.0])
+    fig = profile_figures.plot_interaction(res, tmp_path / "a.png", spectra=spectra)
     assert len(fig.axes) == 4
     assert fig.axes[0].get_ylabel() == "contact force [kN]"
     plt.close(fig)
