@@ -1,6 +1,8 @@
 """Fast wheel/rail contact filters and the definitions every model shares.
 
-Nothing in this package imports dolfinx, gmsh or pyvista.
+The base layer (filters <- meshes <- fem <- validation <- reports): nothing in this package
+imports reports, validation, fem, matplotlib, pyvista, dolfinx or gmsh, not even inside a
+function (``tests/filters/test_layering.py``).
 
 Every contact model is a module offering the same calls (README, Definitions):
 

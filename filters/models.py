@@ -11,7 +11,8 @@ A *contact model* is a module that satisfies :class:`ContactModel` (README, "Def
     Its equivalent roughness is (F - P0) / K.
 ``Options``
     A frozen dataclass of the model's own keyword options (its typed record), whose
-    fields are exactly the keyword options the two calls accept; ``Options()`` holds the
+    fields are exactly the keyword options the two calls accept (besides ``positions``,
+    ``lateral`` and a ``progress`` switch where a model has one); ``Options()`` holds the
     defaults. :func:`options` builds one from a mapping and refuses unknown names.
 
 ``x`` is a uniform ascending grid [m]; ``r`` is the roughness [m] (positive for an
@@ -33,7 +34,8 @@ remington     F = P0 + K q, negative as the window's (a linear filter)
 mattress      exactly 0 N
 dprs          exactly 0 N
 boussinesq    0 N (the conjugate gradient returns an empty contact)
-fem           raises :class:`filters.errors.ContactLostError`
+fem           about 1e-11 N (a far-field residue); :class:`~filters.errors.ContactLostError`
+              only where the measured force is <= 0
 ============  ==========================================================================
 
 ``validation/test_contract.py`` checks every registered model against this contract.

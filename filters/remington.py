@@ -495,7 +495,8 @@ def blocked_force(
     Returns
     -------
     ndarray
-        F [N] at each position.
+        F [N] at each position; negative (tension) where q < -P0/K, as the window's: a
+        linear filter does not lose contact.
 
     References
     ----------

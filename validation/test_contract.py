@@ -165,8 +165,9 @@ def _fem_options_pending(name):
 @pytest.mark.parametrize("name", ALL)
 def test_options_record_is_exactly_the_keyword_options(name, request):
     """Every model's Options shall be a frozen dataclass whose fields are the keyword
-    options of both calls with the same defaults; filters.models.options shall build it
-    and refuse an unknown option naming the known ones."""
+    options of both calls with the same defaults (positions, lateral and a progress
+    switch aside); filters.models.options shall build it and refuse an unknown option
+    naming the known ones."""
     request.applymarker(_fem_options_pending(name))
     mod = models.get_model(name)
     assert isinstance(mod, models.ContactModel)
@@ -179,7 +180,8 @@ def test_options_record_is_exactly_the_keyword_options(name, request):
         kw = {
             p.name: p.default
             for p in params
-            if p.kind is inspect.Parameter.KEYWORD_ONLY and p.name not in ("positions", "lateral")
+            if p.kind is inspect.Parameter.KEYWORD_ONLY
+            and p.name not in ("positions", "lateral", "progress")
         }
         assert fields == kw, fn
     assert models.options(name) == mod.Options()

@@ -29,13 +29,16 @@ References
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .. import _validate as v
 from .. import hertz
-from .._time_domain import TimeDomainLaw
 from ..models import get_model, names
+
+if TYPE_CHECKING:  # pragma: no cover - typing only
+    from .._time_domain import TimeDomainLaw
 
 __all__ = ["PREFILTER_MARGIN", "contacts", "prefilters", "contact_law"]
 

@@ -72,3 +72,19 @@ def test_report_bad_output_path_is_refused(tmp_path):
     """The report command shall refuse a page path that is not .html (exit 2), as
     ``contact-filters report`` alone does."""
     assert cli.main(["report", "--out", str(tmp_path / "x.png"), "--quiet"]) == 2
+
+
+def test_the_command_line_starts_without_numba():
+    """Building the application's parser (every layer's commands) shall not import numba
+    or the compiled interaction stepper: they load when a command needs them."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys; from reports.cli import build_app_parser; build_app_parser(); "
+        "print(sorted(m for m in ('numba', 'filters.interaction.simulate') if m in sys.modules))"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, check=True
+    )
+    assert out.stdout.strip() == "[]", out.stdout

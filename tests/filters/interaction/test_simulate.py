@@ -476,3 +476,27 @@ def test_progress_bar_does_not_change_the_run(capsys):
     b = simulate(Scene(load=c.load), c.x, c.r, speed=c.speed, options=opts, progress=True)
     assert np.array_equal(a.contact_force, b.contact_force)
     assert np.array_equal(a.states, b.states)
+
+
+def test_package_exports_resolve_on_first_use():
+    """The package's exports shall load on first use, and its ``simulate`` shall be the
+    function even when the submodule of that name was imported first."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    code = (
+        "import sys, filters.interaction as fi\n"
+        "assert 'filters.interaction.simulate' not in sys.modules\n"
+        "import filters.interaction.simulate\n"
+        "from filters.interaction import simulate, InteractionOptions\n"
+        "assert callable(simulate) and simulate is fi.simulate\n"
+        "assert simulate.__module__ == 'filters.interaction.simulate'\n"
+        "assert set(fi.__all__) <= set(dir(fi))\n"
+        "print('ok')\n"
+    )
+    root = Path(__file__).resolve().parents[3]
+    out = subprocess.run(
+        [sys.executable, "-c", code], cwd=root, capture_output=True, text=True, check=False
+    )
+    assert out.stdout.strip() == "ok", out.stderr
