@@ -14,8 +14,8 @@ of Eq. 12 by the rectangle rule is
 a convex, non-decreasing, piecewise-linear function of delta whose breakpoints are the
 s_i. Its slope is ``k_dx * count(delta > s_i)``.
 
-Stable API (other modules, e.g. a time-domain wheel/rail model, call these directly;
-both take float64 arrays and floats and are ``@njit(cache=True)``):
+Stable API (other modules, e.g. a time-domain wheel/rail model or the DPRS kernels, call
+these directly; they take float64 arrays and floats and are ``@njit(cache=True)``):
 
 ``force_and_slope(s, delta, k_dx) -> (F, dF_ddelta)``
     Force [N] and its slope [N/m] at approach ``delta`` [m]. The slope counts the
@@ -28,6 +28,14 @@ both take float64 arrays and floats and are ``@njit(cache=True)``):
     position is a good one). ``iterations`` counts force evaluations after the first;
     it is negative if the iteration cap (``len(s) + 3``) was hit, which cannot happen
     in exact arithmetic and signals a non-finite input.
+``count_iterations(iters, flags, p, it, cap_flag)``
+    Stores a sweep's iteration count, flagging the cap (negative ``it``) in ``flags``.
+``window_indices(c, w, n) -> (first, last, clipped)``
+    The samples 0 .. n-1 within ``w`` samples of the centre ``c`` (fractional), clipped
+    to the profile, and whether the profile end clipped them.
+``moving_force(xc, delta, grid, params, work) -> (F, edge)``
+    The time-domain law of the mattress (:func:`filters.mattress.time_domain_law`,
+    signature :data:`filters._time_domain.LAW_SIGNATURE`).
 
 Why Newton terminates exactly: on one linear piece the Newton step lands on the
 piece's own root. Because F is convex, every Newton iterate after the first lies at
@@ -57,7 +65,9 @@ import math
 import numpy as np
 from numba import njit
 
-__all__ = ["force_and_slope", "solve_load"]
+from ._time_domain import LAW_SIGNATURE
+
+__all__ = ["force_and_slope", "solve_load", "window_indices", "count_iterations", "moving_force"]
 
 # reassoc lets LLVM vectorise the reductions; inputs are validated finite upstream.
 _FAST = {"reassoc", "nsz", "arcp", "contract"}
@@ -102,6 +112,35 @@ def force_and_slope(s, delta, k_dx):
     """
     n, f = _active_sums(s, delta)
     return k_dx * f, k_dx * n
+
+
+@njit(LAW_SIGNATURE, cache=True)
+def moving_force(xc, delta, grid, params, work):
+    """Mattress force [N] at the wheel centre ``xc`` [m] and approach ``delta`` [m] (Eq. 12).
+
+    The springs sit at fixed offsets x'_i = i dx, |x'_i| <= a', from the wheel centre and
+    move with it: gaps ``s_i = x'_i^2 / (2 R_m) - r(x_c + x'_i)`` with r (``grid``, from
+    x = 0) linearly interpolated between its samples, so that a smooth rail gives a
+    constant force; at x_c on a sample this is exactly the sampled Eq. 12.
+    ``params`` = (dx [m], 1 / (2 R_m) [1/m], k dx [N/m], a' [m]); ``work`` holds at least
+    2 a'/dx + 3 floats. ``edge`` is 1 when a window-end spring is in contact.
+    """
+    dx, inv_2rm, k_dx, half_window = params[0], params[1], params[2], params[3]
+    c = xc / dx
+    i0 = int(math.floor(c))
+    fr = c - i0
+    n = int(half_window / dx + 1e-9)
+    m = 2 * n + 1
+    for i in range(m):
+        j = i0 + i - n
+        t = (i - n) * dx
+        work[i] = t * t * inv_2rm - (grid[j] * (1.0 - fr) + grid[j + 1] * fr)
+    s = work[:m]
+    f, _ = force_and_slope(s, delta, k_dx)
+    edge = 0
+    if f > 0.0 and (delta > s[0] or delta > s[m - 1]):
+        edge = 1
+    return f, edge
 
 
 @njit(cache=True)
@@ -151,6 +190,36 @@ def solve_load(s, load, k_dx, delta_guess):
 
 
 @njit(cache=True)
+def count_iterations(iters, flags, p, it, cap_flag):
+    """Store the iterations ``it`` of position ``p``; a negative count (the iteration cap
+    was hit, :func:`solve_load`) sets bit ``cap_flag`` of ``flags[p]``."""
+    if it < 0:
+        flags[p] |= cap_flag
+        it = -it
+    iters[p] = it
+
+
+@njit(cache=True)
+def window_indices(c, w, n):
+    """Sample range of an integration window: (first, last, clipped).
+
+    The samples j = 0 .. n-1 with |j - c| <= w (``c`` the wheel centre and ``w`` the
+    half-window, both in samples; ends within 1e-9 sample of w are included), clipped
+    to the profile; ``clipped`` is True when the profile end cut the window.
+    """
+    lo = int(math.ceil(c - w - _SNAP))
+    hi = int(math.floor(c + w + _SNAP))
+    clipped = False
+    if lo < 0:
+        lo = 0
+        clipped = True
+    if hi > n - 1:
+        hi = n - 1
+        clipped = True
+    return lo, hi, clipped
+
+
+@njit(cache=True)
 def sweep(
     r, dx, centres, half_window, inv_2rm, k_dx, load, delta0, mode_load, delta_start, extents
 ):
@@ -189,15 +258,7 @@ def sweep(
     guess = delta_start
     for p in range(npos):
         c = centres[p] / dx
-        jlo = int(math.ceil(c - w - _SNAP))
-        jhi = int(math.floor(c + w + _SNAP))
-        clipped = False
-        if jlo < 0:
-            jlo = 0
-            clipped = True
-        if jhi > nr - 1:
-            jhi = nr - 1
-            clipped = True
+        jlo, jhi, clipped = window_indices(c, w, nr)
         m = jhi - jlo + 1
         off = jlo - c
         if not (abs(off - y_off) <= _SNAP and m <= y_len):
@@ -212,11 +273,8 @@ def sweep(
         if mode_load:
             n, f = _fill_active_sums(rr, y[:m], sv, guess)
             delta, it, n, f = _newton(sv, target, guess, n, f)
-            if it < 0:
-                flags[p] |= 4
-                it = -it
+            count_iterations(iters, flags, p, it, 4)
             guess = delta
-            iters[p] = it
         else:
             delta = delta0
             n, f = _fill_active_sums(rr, y[:m], sv, delta)

@@ -57,6 +57,7 @@ from .errors import ContactEdgeError, ConvergenceError
 from .scene import Scene
 
 __all__ = [
+    "Options",
     "ContactSolution",
     "SweepResult",
     "solve",
@@ -178,23 +179,63 @@ class SweepResult:
 
 
 # --------------------------------------------------------------------------- checks
+@dataclass(frozen=True)
+class Options:
+    """Keyword options of :func:`equivalent_roughness`, :func:`blocked_force` and :func:`sweep`.
+
+    Attributes
+    ----------
+    resolution : float, default 32
+        Cells per Hertz semi-axis, in [4, 512] (:data:`DEFAULT_RESOLUTION`).
+    window : float, default 1.25
+        Half-size of the grid in Hertz semi-axes, in [1.05, 24] (:data:`DEFAULT_WINDOW`;
+        grown automatically up to :data:`MAX_WINDOW`).
+    tol : float, default 1e-8
+        Relative residual tolerance of the conjugate gradient, in [1e-13, 1e-3].
+    max_iter : int, default 2000
+        Iterations allowed per position, >= 1.
+    workers : int or None, default None
+        Threads for :mod:`scipy.fft` (None: scipy's default).
+
+    Examples
+    --------
+    >>> Options(resolution=16).resolution
+    16.0
+    """
+
+    resolution: float = DEFAULT_RESOLUTION
+    window: float = DEFAULT_WINDOW
+    tol: float = 1e-8
+    max_iter: int = 2000
+    workers: int | None = None
+
+    def __post_init__(self) -> None:
+        res = v.in_range("resolution", self.resolution, 4.0, 512.0, closed=True)
+        win = v.in_range("window", self.window, 1.05, MAX_WINDOW, closed=True)
+        tol = v.positive("tol", self.tol)
+        if tol < MIN_TOL or tol > 1e-3:
+            raise ValueError(
+                f"tol must be in [{MIN_TOL:g}, 1e-3], got {tol!r}: below {MIN_TOL:g} the "
+                "residual is limited by rounding and cannot be met; above 1e-3 the answer "
+                "is not worth a reference solver"
+            )
+        it = self.max_iter
+        if isinstance(it, bool) or not isinstance(it, int | np.integer) or it < 1:
+            raise ValueError(f"max_iter must be an integer >= 1, got {it!r}")
+        w = self.workers
+        if w is not None and (isinstance(w, bool) or not isinstance(w, int | np.integer)):
+            raise TypeError(f"workers must be an integer or None, got {type(w).__name__}")
+        for name, value in (("resolution", res), ("window", win), ("tol", tol)):
+            object.__setattr__(self, name, value)
+        object.__setattr__(self, "max_iter", int(it))
+
+
 def _check_common(scene, mode, resolution, window, tol, max_iter) -> tuple[float, float, float]:
-    if not isinstance(scene, Scene):
-        raise TypeError(f"scene must be a filters.Scene, got {type(scene).__name__}")
+    v.scene(scene)
     if mode not in ("load", "approach"):
         raise ValueError(f"mode must be 'load' or 'approach', got {mode!r}")
-    res = v.in_range("resolution", resolution, 4.0, 512.0, closed=True)
-    win = v.in_range("window", window, 1.05, MAX_WINDOW, closed=True)
-    tol = v.positive("tol", tol)
-    if tol < MIN_TOL or tol > 1e-3:
-        raise ValueError(
-            f"tol must be in [{MIN_TOL:g}, 1e-3], got {tol!r}: below {MIN_TOL:g} the "
-            "residual is limited by rounding and cannot be met; above 1e-3 the answer "
-            "is not worth a reference solver"
-        )
-    if isinstance(max_iter, bool) or not isinstance(max_iter, int | np.integer) or max_iter < 1:
-        raise ValueError(f"max_iter must be an integer >= 1, got {max_iter!r}")
-    return res, win, tol
+    o = Options(resolution=resolution, window=window, tol=tol, max_iter=max_iter)
+    return o.resolution, o.window, o.tol
 
 
 def _shortest_wavelength(r: np.ndarray, dx: float, negligible: float) -> float:
@@ -475,24 +516,58 @@ def _solution(prob: _Problem, g: _Grid, out, xc: float, iterations: int, grown) 
             + ", ".join(f"({w[0]:.3g}, {w[1]:.3g})" for w in grown)
             + " Hertz semi-axes (x, y)"
         )
-    area = float(np.sum(g.weights * (out.pressure > 0))) * g.hx * g.hy
+    return _contact_solution(
+        out,
+        x=xc + xi,
+        y=eta,
+        weights=g.weights,
+        cell_size=(g.hx, g.hy),
+        contact_modulus=prob.scene.contact_modulus,
+        position=float(xc),
+        iterations=iterations,
+        message=msg,
+        unfold=g.full,
+    )
+
+
+def _contact_solution(
+    out,
+    *,
+    x,
+    y,
+    weights,
+    cell_size,
+    contact_modulus,
+    position,
+    iterations,
+    message,
+    symmetry=("plain", "plain"),
+    unfold=None,
+) -> ContactSolution:
+    """The :class:`ContactSolution` of a Polonsky-Keer result ``out`` (``PKResult``).
+
+    ``unfold`` maps the stored (symmetric) arrays to the full grid (None: keep them);
+    the contact area is counted on the stored cells with their mirror ``weights``.
+    """
+    full = unfold or (lambda a: a)
+    hx, hy = cell_size
     return ContactSolution(
-        xc + xi,
-        eta,
-        g.full(out.pressure),
-        g.full(out.displacement),
-        g.full(out.gap),
-        float(out.load),
-        float(out.approach),
-        area,
-        float(xc),
-        iterations,
-        float(out.residual),
-        bool(out.success),
-        msg,
-        (g.hx, g.hy),
-        prob.scene.contact_modulus,
-        ("plain", "plain"),
+        x=x,
+        y=y,
+        pressure=full(out.pressure),
+        displacement=full(out.displacement),
+        gap=full(out.gap),
+        load=float(out.load),
+        approach=float(out.approach),
+        contact_area=float(np.sum(weights * (out.pressure > 0))) * hx * hy,
+        position=position,
+        iterations=iterations,
+        residual=float(out.residual),
+        success=bool(out.success),
+        message=message,
+        cell_size=cell_size,
+        contact_modulus=contact_modulus,
+        symmetry=symmetry,
     )
 
 
@@ -686,24 +761,17 @@ def solve_gap(
         (np.arange(n) + (0.5 if m == "hs" else 0.0)) * d
         for n, m, d in zip(h.shape, symmetry, (hx, hy), strict=True)
     ]
-    area = float(np.sum(w * (out.pressure > 0))) * hx * hy
-    return ContactSolution(
-        xs[0],
-        xs[1],
-        out.pressure,
-        out.displacement,
-        out.gap,
-        float(out.load),
-        float(out.approach),
-        area,
-        0.0,
-        out.iterations,
-        float(out.residual),
-        True,
-        out.message,
-        (hx, hy),
-        em,
-        (str(symmetry[0]), str(symmetry[1])),
+    return _contact_solution(
+        out,
+        x=xs[0],
+        y=xs[1],
+        weights=w,
+        cell_size=(hx, hy),
+        contact_modulus=em,
+        position=0.0,
+        iterations=out.iterations,
+        message=out.message,
+        symmetry=(str(symmetry[0]), str(symmetry[1])),
     )
 
 

@@ -87,6 +87,7 @@ from .errors import ContactEdgeError, ConvergenceError, ResolutionError
 from .scene import Scene
 
 __all__ = [
+    "Options",
     "WinklerBed",
     "bed",
     "DPRSResult",
@@ -102,6 +103,36 @@ __all__ = [
 DEFAULT_WINDOW = 1.5
 _WIDEN = 1.5
 _MAX_WIDEN = 4
+
+
+@dataclass(frozen=True)
+class Options:
+    """Keyword options of :func:`solve`, :func:`equivalent_roughness` and :func:`blocked_force`.
+
+    Attributes
+    ----------
+    window : float, default 1.5
+        Half-size of the integration area in Hertz semi-axes, >= 1.05
+        (:data:`DEFAULT_WINDOW`; widened automatically, :func:`solve`).
+    lateral_step : float or None, default None
+        Spring row spacing dy [m], > 0; None gives dy = dx b / a.
+
+    Examples
+    --------
+    >>> Options(lateral_step=2e-4)
+    Options(window=1.5, lateral_step=0.0002)
+    """
+
+    window: float = DEFAULT_WINDOW
+    lateral_step: float | None = None
+
+    def __post_init__(self) -> None:
+        window = v.positive("window", self.window)
+        if window < 1.05:
+            raise ValueError(f"window must be >= 1.05 (Hertz semi-axes), got {window!r}")
+        object.__setattr__(self, "window", window)
+        if self.lateral_step is not None:
+            object.__setattr__(self, "lateral_step", v.positive("lateral_step", self.lateral_step))
 
 
 @dataclass(frozen=True)
@@ -176,8 +207,7 @@ def bed(scene: Scene) -> WinklerBed:
     >>> round(w.linearised_stiffness / s.stiffness, 6)
     1.333333
     """
-    if not isinstance(scene, Scene):
-        raise TypeError(f"scene must be a filters.Scene, got {type(scene).__name__}")
+    v.scene(scene)
     a, b, d0, p0 = scene.semi_length, scene.semi_width, scene.approach, scene.load
     k = 2.0 * p0 / (math.pi * a * b * d0)
     return WinklerBed(
@@ -248,13 +278,7 @@ def _check_lines(r: np.ndarray, lateral) -> tuple[np.ndarray, np.ndarray | None]
             f"lateral needs at least 2 lines for a 2-D r, got {lat.size}; pass r as 1-D "
             "(lateral=None) for roughness uniform across the width"
         )
-    d = np.diff(lat)
-    if not np.all(d > 0):
-        i = int(np.flatnonzero(d <= 0)[0])
-        raise ValueError(
-            f"lateral must be strictly increasing; lateral[{i + 1}] = {lat[i + 1]!r} <= "
-            f"lateral[{i}] = {lat[i]!r}"
-        )
+    v.increasing("lateral", lat)
     return np.ascontiguousarray(r), lat
 
 
@@ -356,19 +380,17 @@ def solve(
     >>> bool(abs(res.force[0] / 50e3 - 1) < 1e-3)
     True
     """
-    if not isinstance(scene, Scene):
-        raise TypeError(f"scene must be a filters.Scene, got {type(scene).__name__}")
+    v.scene(scene)
     if mode not in ("load", "approach"):
         raise ValueError(f"mode must be 'load' or 'approach', got {mode!r}")
-    window = v.positive("window", window)
-    if window < 1.05:
-        raise ValueError(f"window must be >= 1.05 (Hertz semi-axes), got {window!r}")
+    opts = Options(window=window, lateral_step=lateral_step)
+    window = opts.window
     x, r, dx = v.profile(x, r, lateral=lateral)
     r2, lat = _check_lines(r, lateral)
     w = bed(scene)
     a, b = w.semi_length, w.semi_width
     v.sampling(dx, a)
-    dy = dx * b / a if lateral_step is None else v.positive("lateral_step", lateral_step)
+    dy = dx * b / a if opts.lateral_step is None else opts.lateral_step
     if 2.0 * b / dy < v.MIN_SAMPLES_PER_CONTACT:
         raise ResolutionError(
             f"lateral_step = {dy:.4g} m gives {2 * b / dy:.1f} spring rows per contact width "
@@ -384,13 +406,7 @@ def solve(
         )
     half = window * a
     if positions is None:
-        tol = 1e-9 * max(1.0, abs(x[-1]))
-        pos = x[(x >= x[0] + half - tol) & (x <= x[-1] - half + tol)]
-        if pos.size == 0:
-            raise ValueError(
-                f"profile too short for the contact: length {x[-1] - x[0]:.4g} m, but the "
-                f"integration window needs {2 * half:.4g} m"
-            )
+        pos = v.default_positions(x, half)
     else:
         pos = v.positions(positions, x, half)
     mode_load = mode == "load"

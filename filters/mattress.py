@@ -45,25 +45,49 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import _lines
 from . import _mattress_kernels as _k
 from . import _validate as v
 from .errors import ContactEdgeError, ConvergenceError
 from .scene import Scene
-from .window import _centre_line, _check_scene
 
 __all__ = [
     "MAX_WINDOW",
+    "Options",
     "MattressParameters",
     "MattressResult",
     "parameters",
     "solve",
     "equivalent_roughness",
     "blocked_force",
+    "time_domain_law",
 ]
 
 #: Largest integration half-window a'/a: a position whose window-end sample is in
 #: contact is solved again with its window doubled, up to this; beyond, ContactEdgeError.
 MAX_WINDOW = 20.0
+
+
+@dataclass(frozen=True)
+class Options:
+    """Keyword options of :func:`solve`, :func:`equivalent_roughness` and :func:`blocked_force`.
+
+    Attributes
+    ----------
+    window : float, default 1.5
+        Integration half-window factor a'/a, 1 < window < 20 (:data:`MAX_WINDOW`).
+
+    Examples
+    --------
+    >>> Options(window=2).window
+    2.0
+    """
+
+    window: float = 1.5
+
+    def __post_init__(self) -> None:
+        w = v.in_range("window", self.window, 1.0, MAX_WINDOW, closed=False)
+        object.__setattr__(self, "window", w)
 
 
 @dataclass(frozen=True)
@@ -109,7 +133,7 @@ def parameters(scene: Scene) -> MattressParameters:
     >>> round(p.radius, 6), round(p.stiffness / (s.plane_strain_modulus / 2), 9)
     (0.23, 1.0)
     """
-    scene = _check_scene(scene)
+    scene = v.scene(scene)
     a, d0, p0 = scene.semi_length, scene.approach, scene.load
     rm = a * a / (2.0 * d0)
     return MattressParameters(radius=rm, stiffness=1.5 * p0 * rm / a**3)
@@ -157,24 +181,6 @@ class MattressResult:
     mode: str
     success: bool
     message: str
-
-
-def _prepare(scene, x, r, positions, lateral, window: float):
-    x, r, dx = v.profile(x, r, lateral=lateral)
-    r = _centre_line(r, lateral)
-    v.sampling(dx, scene.semi_length)
-    half = window * scene.semi_length
-    if positions is None:
-        tol = 1e-9 * max(1.0, abs(x[-1]))
-        keep = (x >= x[0] + half - tol) & (x <= x[-1] - half + tol)
-        positions = x[keep]
-        if positions.size == 0:
-            raise ValueError(
-                f"profile too short for the contact: length {x[-1] - x[0]:.4g} m, but the "
-                f"integration window (window = {window:g}) needs {2 * half:.4g} m"
-            )
-    pos = v.positions(positions, x, half)
-    return x, np.ascontiguousarray(r), dx, pos
 
 
 def solve(
@@ -259,13 +265,15 @@ def solve(
 
 def _solve(scene, x, r, positions, lateral, mode, window, *, extents: bool) -> MattressResult:
     """:func:`solve`; without ``extents`` the contact extent is not scanned (NaN)."""
-    scene = _check_scene(scene)
+    scene = v.scene(scene)
     if not isinstance(mode, str):
         raise TypeError(f"mode must be a str ('load' or 'approach'), got {type(mode).__name__}")
     if mode not in ("load", "approach"):
         raise ValueError(f"mode must be 'load' or 'approach', got {mode!r}")
-    window = v.in_range("window", window, 1.0, MAX_WINDOW, closed=False)
-    x, r, dx, pos = _prepare(scene, x, r, positions, lateral, window)
+    window = Options(window=window).window
+    x, r, dx, pos = _lines.prepare(
+        scene, x, r, positions, lateral, window * scene.semi_length, note=f" (window = {window:g})"
+    )
 
     par = parameters(scene)
     a, d0, p0 = scene.semi_length, scene.approach, scene.load
@@ -428,3 +436,65 @@ def blocked_force(
     [0.0]
     """
     return _solve(scene, x, r, positions, lateral, "approach", window, extents=False).force
+
+
+def time_domain_law(scene: Scene, x, r, *, half_window: float):
+    """The mattress as a time-domain contact law (seed section 5.3, run (b)).
+
+    Eq. 12 evaluated at every force evaluation of the time stepping from the raw
+    roughness under the wheel: springs at fixed offsets x'_i = i dx, |x'_i| <= a', from
+    the wheel centre, gaps ``s_i = x'_i^2 / (2 R_m) - r(x_c + x'_i)`` (r linearly
+    interpolated between its samples, so that the springs move with the wheel and a
+    smooth rail gives a constant force), force ``k dx sum max(0, delta - s_i)``
+    (:func:`filters._mattress_kernels.moving_force`). At the roughness samples (x_c on
+    the grid) this is exactly the quasi-static mattress's sampled Eq. 12.
+
+    Parameters
+    ----------
+    scene : Scene
+        Wheel/rail scene (R_m and k of :func:`parameters`).
+    x : array_like
+        Uniform ascending grid [m], at least 20 samples per contact length 2a.
+    r : array_like
+        Roughness on ``x`` [m], 1-D, positive for an asperity.
+    half_window : float
+        Half-length a' of the springs' window [m], > 0; the caller keeps the wheel at
+        least a' + 2 dx inside the grid.
+
+    Returns
+    -------
+    filters._time_domain.TimeDomainLaw
+        Its ``edge`` flag is set when a window-end spring is in contact.
+
+    Examples
+    --------
+    On a smooth rail the nominal approach carries the nominal load, to the sampling
+    offset of the sampled model (module docstring):
+
+    >>> import numpy as np
+    >>> from filters import Scene
+    >>> s = Scene(load=25e3)
+    >>> x = np.arange(2000) * 2e-4
+    >>> law = time_domain_law(s, x, np.zeros(x.size), half_window=4 * s.semi_length)
+    >>> round(law.force(0.2, s.approach) / s.load, 3)
+    1.0
+    """
+    from ._time_domain import TimeDomainLaw
+
+    scene = v.scene(scene)
+    x, r, dx = v.profile(x, r)
+    half_window = v.positive("half_window", half_window)
+    v.sampling(dx, scene.semi_length)
+    par = parameters(scene)
+    grid = r.copy()
+    return TimeDomainLaw(
+        name="mattress",
+        kernel=_k.moving_force,
+        grid=grid,
+        params=np.array([dx, 1.0 / (2.0 * par.radius), par.stiffness * dx, half_window]),
+        grid_start=float(x[0]),
+        dx=dx,
+        work_size=int(2.0 * half_window / dx) + 5,
+        input_position=x[0] + dx * np.arange(grid.size),
+        input_roughness=grid,
+    )

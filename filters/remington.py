@@ -68,6 +68,7 @@ noise, I: Theoretical analysis", J. Acoust. Soc. Am. 81 (1987) 1805-1823.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -80,6 +81,7 @@ from .scene import Scene
 
 __all__ = [
     "DEFAULT_ALPHA",
+    "Options",
     "transfer",
     "transfer_ka",
     "apply",
@@ -93,12 +95,6 @@ DEFAULT_ALPHA = 0.1
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(20)
 _MAX_DS = 0.5
 _MAX_NODES = 4_000_000  # nodes evaluated at once (memory ~ 100 MB of temporaries)
-
-
-def _check_scene(scene) -> Scene:
-    if not isinstance(scene, Scene):
-        raise TypeError(f"scene must be a filters.Scene, got {type(scene).__name__}")
-    return scene
 
 
 def _acosh1p(e: np.ndarray) -> np.ndarray:
@@ -223,7 +219,7 @@ def transfer(scene: Scene, wavelength: ArrayLike, *, alpha: float = DEFAULT_ALPH
     >>> round(float(transfer(s, 2 * s.semi_length)), 4)     # f_ND = 1
     0.1796
     """
-    scene = _check_scene(scene)
+    scene = v.scene(scene)
     alpha = _check_alpha(alpha)
     lam = v.finite_array("wavelength", wavelength, ndim=None)
     if np.any(lam <= 0):
@@ -317,7 +313,7 @@ def apply(
     >>> round(float(q[0]), 6) == round(float(transfer(s, lam)), 6)
     True
     """
-    scene = _check_scene(scene)
+    scene = v.scene(scene)
     alpha = _check_alpha(alpha)
     x, r, dx = _check_r(x, r)
     extension = _check_extension(extension)
@@ -351,13 +347,32 @@ _EXTENSIONS = ("edge", "zero", "periodic")
 
 
 def _check_extension(extension) -> str:
-    if not isinstance(extension, str):
-        raise TypeError(
-            f"extension must be a str, one of {_EXTENSIONS}, got {type(extension).__name__}"
-        )
-    if extension not in _EXTENSIONS:
-        raise ValueError(f"extension must be one of {_EXTENSIONS}, got {extension!r}")
-    return extension
+    return v.choice("extension", extension, _EXTENSIONS)
+
+
+@dataclass(frozen=True)
+class Options:
+    """Keyword options of :func:`equivalent_roughness` and :func:`blocked_force`.
+
+    Attributes
+    ----------
+    alpha : float, default 0.1
+        Lateral decorrelation parameter, > 0 (:data:`DEFAULT_ALPHA`, seed Fig. 3).
+    extension : {"edge", "zero", "periodic"}, default "edge"
+        How the profile is continued beyond its ends (:func:`apply`).
+
+    Examples
+    --------
+    >>> Options(alpha=1)
+    Options(alpha=1.0, extension='edge')
+    """
+
+    alpha: float = DEFAULT_ALPHA
+    extension: str = "edge"
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "alpha", _check_alpha(self.alpha))
+        _check_extension(self.extension)
 
 
 def _line(r: np.ndarray, lateral) -> np.ndarray:
@@ -432,7 +447,7 @@ def equivalent_roughness(
     >>> bool(np.allclose(q, 5e-6, rtol=1e-12, atol=0))
     True
     """
-    scene = _check_scene(scene)
+    scene = v.scene(scene)
     alpha = _check_alpha(alpha)
     x, r_all, dx = _check_r(x, r)
     line = _line(r_all, lateral)
@@ -480,7 +495,8 @@ def blocked_force(
     Returns
     -------
     ndarray
-        F [N] at each position.
+        F [N] at each position; negative (tension) where q < -P0/K, as the window's: a
+        linear filter does not lose contact.
 
     References
     ----------
@@ -495,7 +511,7 @@ def blocked_force(
     >>> bool(np.allclose(F, 50e3, rtol=1e-12, atol=0))
     True
     """
-    scene = _check_scene(scene)
+    scene = v.scene(scene)
     q = equivalent_roughness(
         scene, x, r, positions=positions, lateral=lateral, alpha=alpha, extension=extension
     )

@@ -22,49 +22,29 @@ References
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
+from . import _lines
 from . import _validate as v
 from .scene import Scene
 
-__all__ = ["transfer", "equivalent_roughness", "blocked_force"]
+__all__ = ["Options", "transfer", "equivalent_roughness", "blocked_force", "time_domain_law"]
 
 
-def _check_scene(scene) -> Scene:
-    if not isinstance(scene, Scene):
-        raise TypeError(f"scene must be a filters.Scene, got {type(scene).__name__}")
-    return scene
+@dataclass(frozen=True)
+class Options:
+    """Keyword options of :func:`equivalent_roughness` and :func:`blocked_force`: none.
 
+    The window has no parameter beyond the scene (its length is the Hertz 2a); the
+    record exists so that every model answers :func:`filters.models.options` alike.
 
-def _centre_line(r: np.ndarray, lateral) -> np.ndarray:
-    """The 1-D line of ``r`` nearest y = 0 (line models given several lateral lines)."""
-    if lateral is None:
-        return r
-    lat = v.finite_array("lateral", lateral)
-    if lat.size != r.shape[1]:
-        raise ValueError(
-            f"lateral must have one entry per column of r: got {lat.size} positions for "
-            f"r of shape {r.shape}"
-        )
-    return np.ascontiguousarray(r[:, int(np.argmin(np.abs(lat)))])
-
-
-def _prepare(scene, x, r, positions, lateral, half_window: float):
-    """Validate a profile call; return (x, r_line, dx, positions)."""
-    x, r, dx = v.profile(x, r, lateral=lateral)
-    r = _centre_line(r, lateral)
-    v.sampling(dx, scene.semi_length)
-    if positions is None:
-        tol = 1e-9 * max(1.0, abs(x[-1]))
-        keep = (x >= x[0] + half_window - tol) & (x <= x[-1] - half_window + tol)
-        positions = x[keep]
-        if positions.size == 0:
-            raise ValueError(
-                f"profile too short for the contact: length {x[-1] - x[0]:.4g} m, but the "
-                f"integration window needs {2 * half_window:.4g} m"
-            )
-    pos = v.positions(positions, x, half_window)
-    return x, r, dx, pos
+    Examples
+    --------
+    >>> Options()
+    Options()
+    """
 
 
 def transfer(scene: Scene, wavelength, *, signed: bool = False):
@@ -102,7 +82,7 @@ def transfer(scene: Scene, wavelength, *, signed: bool = False):
     >>> round(float(transfer(s, 4 * a)), 6), round(2 / 3.141592653589793, 6)
     (0.63662, 0.63662)
     """
-    scene = _check_scene(scene)
+    scene = v.scene(scene)
     lam = v.finite_array("wavelength", wavelength, ndim=None)
     if np.any(lam <= 0):
         bad = lam.ravel()[np.flatnonzero(lam.ravel() <= 0)[0]]
@@ -167,9 +147,9 @@ def equivalent_roughness(scene: Scene, x, r, *, positions=None, lateral=None) ->
     >>> round(float(q[0]) / 1e-5, 4), round(2 / np.pi, 4)
     (0.6366, 0.6366)
     """
-    scene = _check_scene(scene)
+    scene = v.scene(scene)
     a = scene.semi_length
-    x, r, dx, pos = _prepare(scene, x, r, positions, lateral, a)
+    x, r, dx, pos = _lines.prepare(scene, x, r, positions, lateral, a)
     # Cumulative integral of the linear interpolant at the samples; subtracting the mean
     # first keeps the running sum small (no cancellation on long profiles).
     mean = float(np.mean(r))
@@ -222,3 +202,58 @@ def blocked_force(scene: Scene, x, r, *, positions=None, lateral=None) -> np.nda
     """
     q = equivalent_roughness(scene, x, r, positions=positions, lateral=lateral)
     return scene.load + scene.stiffness * q
+
+
+def time_domain_law(scene: Scene, x, r, *, half_window: float):
+    """The window as a time-domain contact law (variant (c) of the interaction).
+
+    Hertz (seed Eq. 3) fed with the mean roughness over the *current* contact length:
+    the window half-length is a = a0 sqrt(d / delta0), d = delta + q_a0 the compression
+    seen through the nominal window a0 (one explicit fixed-point step, so that the law
+    is explicit in the state), clamped to [0.05 a0, ``half_window``]; the means come
+    from the running integral of r (:mod:`filters._window_kernels`).
+
+    Parameters
+    ----------
+    scene : Scene
+        Wheel/rail scene (a0, delta0, P0).
+    x : array_like
+        Uniform ascending grid [m].
+    r : array_like
+        Roughness on ``x`` [m], 1-D, positive for an asperity.
+    half_window : float
+        Largest window half-length a' [m], > 0.
+
+    Returns
+    -------
+    filters._time_domain.TimeDomainLaw
+        Fed with ``r`` on ``x`` (its grid is the running integral of r).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from filters import Scene
+    >>> s = Scene(load=25e3)
+    >>> x = np.arange(2000) * 2e-4
+    >>> law = time_domain_law(s, x, np.zeros(x.size), half_window=4 * s.semi_length)
+    >>> bool(abs(law.force(0.2, s.approach) / s.load - 1) < 1e-12)
+    True
+    """
+    from ._time_domain import TimeDomainLaw
+    from ._window_kernels import running_integral, window_force
+
+    scene = v.scene(scene)
+    x, r, dx = v.profile(x, r)
+    half_window = v.positive("half_window", half_window)
+    params = [dx, scene.load / scene.approach**1.5, half_window, scene.semi_length, scene.approach]
+    return TimeDomainLaw(
+        name="window",
+        kernel=window_force,
+        grid=running_integral(r, dx),
+        params=np.array(params),
+        grid_start=float(x[0]),
+        dx=dx,
+        work_size=int(2.0 * half_window / dx) + 5,
+        input_position=x,
+        input_roughness=r,
+    )

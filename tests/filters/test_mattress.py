@@ -148,20 +148,10 @@ def test_matches_brute_force_on_random_roughness():
     kw = {"radius_m": p.radius, "k": p.stiffness, "half_window": 1.5 * A_SEMI}
     q_ref = [D0 - brute_force(x, r, c, load=SCENE.load, **kw) for c in xc]
     f_ref = [brute_force(x, r, c, approach=D0, **kw) for c in xc]
-    assert_allclose(
-        mattress.equivalent_roughness(SCENE, x, r, positions=xc),
-        q_ref,
-        rtol=0,
-        atol=1e-13,
-        err_msg="q differs from brute force",
-    )
-    assert_allclose(
-        mattress.blocked_force(SCENE, x, r, positions=xc),
-        f_ref,
-        rtol=0,
-        atol=1e-6,
-        err_msg="blocked force differs from brute force",
-    )
+    got_q = mattress.equivalent_roughness(SCENE, x, r, positions=xc)
+    got_f = mattress.blocked_force(SCENE, x, r, positions=xc)
+    for what, got, ref, atol in (("q", got_q, q_ref, 1e-13), ("F", got_f, f_ref, 1e-6)):
+        assert_allclose(got, ref, rtol=0, atol=atol, err_msg=f"{what} differs from brute force")
 
 
 def test_small_amplitude_is_linear_window_average():
@@ -306,15 +296,7 @@ R0 = np.zeros(X.size)
 @pytest.mark.parametrize(
     ("kwargs", "exc", "match"),
     [
-        ({"x": np.where(np.arange(X.size) == 5, np.nan, X)}, ValueError, "x must be finite"),
-        ({"x": np.where(np.arange(X.size) == 5, np.inf, X)}, ValueError, "x must be finite"),
-        ({"r": np.where(np.arange(X.size) == 5, np.nan, R0)}, ValueError, "r must be finite"),
-        ({"r": np.where(np.arange(X.size) == 5, np.inf, R0)}, ValueError, "r must be finite"),
-        ({"x": X[::-1].copy()}, ValueError, "x must be strictly increasing"),
-        ({"x": X + 1e-3 * X**2}, ValueError, "x must be uniformly spaced"),
-        ({"r": R0[:-3]}, ValueError, "same length"),
         ({"r": None}, TypeError, "r must be an array"),
-        ({"positions": [X[-1] + 0.01]}, ValueError, "positions"),
         ({"positions": [X[0] + A_SEMI]}, ValueError, "positions"),  # inside a but not a'
         ({"positions": [np.inf]}, ValueError, "positions"),
         ({"x": np.arange(800) * 1e-3, "positions": [0.4]}, ResolutionError, "samples per"),
@@ -328,7 +310,8 @@ R0 = np.zeros(X.size)
     ],
 )
 def test_bad_input_raises_naming_parameter(kwargs, exc, match):
-    """Every bad input shall raise before any work, naming the parameter."""
+    """Every bad input shall raise before any work, naming the parameter (the checks every
+    model shares, of x, r, positions and the scene: validation/test_contract.py)."""
     call = {"scene": SCENE, "x": X, "r": R0, "positions": [0.02]} | kwargs
     scene, x, r = call.pop("scene"), call.pop("x"), call.pop("r")
     for fn in (mattress.equivalent_roughness, mattress.blocked_force, mattress.solve):
@@ -371,3 +354,40 @@ def test_default_positions_are_admissible_samples():
     keep = (x >= x[0] + 2 * A_SEMI) & (x <= x[-1] - 2 * A_SEMI)
     assert_allclose(res.positions, x[keep], rtol=0, atol=0, err_msg="default positions")
     assert res.success and np.all(res.iterations >= 1)
+
+
+# --- time-domain law ---------------------------------------------------------------------
+
+
+def test_time_domain_law_is_eq12_at_the_samples():
+    """The mattress's time-domain law shall give, with the wheel on a roughness sample, the
+    force of the independent Eq. 12 sum over the same springs (|x'| <= a') to 1e-12
+    relative; between samples the springs move with the wheel, so a smooth rail gives the
+    same force at every position (to rounding)."""
+    rng = np.random.default_rng(7)
+    x = grid(1200)
+    r = np.convolve(rng.normal(0, 2e-6, x.size), np.ones(5) / 5, mode="same")
+    half = 4 * A_SEMI
+    law = mattress.time_domain_law(SCENE, x, r, half_window=half)
+    p = mattress.parameters(SCENE)
+    for j in (500, 600, 777):
+        ref = brute_force(
+            x, r, x[j], radius_m=p.radius, k=p.stiffness, half_window=half, approach=D0
+        )
+        assert_allclose(law.force(x[j] - x[0], D0), ref, rtol=1e-12, atol=0, err_msg=str(j))
+    smooth = mattress.time_domain_law(SCENE, x, np.zeros(x.size), half_window=half)
+    f = [smooth.force(xc, D0) for xc in (0.03, 0.03 + 0.3 * DX, 0.03 + 0.71 * DX)]
+    assert_allclose(f, f[0], rtol=1e-13, atol=0)
+    assert f[0] == pytest.approx(SCENE.load, rel=1e-3)  # the sampled model's offset
+
+
+def test_time_domain_law_flags_the_window_end_and_checks_sampling():
+    """The law shall flag a contact reaching its window end, and refuse a grid with fewer
+    than 20 samples per contact length (ResolutionError)."""
+    x = grid(1200)
+    law = mattress.time_domain_law(SCENE, x, np.zeros(x.size), half_window=1.2 * A_SEMI)
+    work = np.empty(law.work_size)
+    assert law.kernel(0.03, D0, law.grid, law.params, work)[1] == 0
+    assert law.kernel(0.03, 2 * D0, law.grid, law.params, work)[1] == 1
+    with pytest.raises(ResolutionError):
+        mattress.time_domain_law(SCENE, grid(100, 1e-3), np.zeros(100), half_window=0.02)

@@ -171,16 +171,7 @@ R0 = np.zeros(X.size)
 @pytest.mark.parametrize(
     ("kwargs", "exc", "match"),
     [
-        ({"x": np.where(np.arange(X.size) == 5, np.nan, X)}, ValueError, "x must be finite"),
-        ({"x": np.where(np.arange(X.size) == 5, np.inf, X)}, ValueError, "x must be finite"),
-        ({"r": np.where(np.arange(X.size) == 5, np.nan, R0)}, ValueError, "r must be finite"),
-        ({"r": np.where(np.arange(X.size) == 5, -np.inf, R0)}, ValueError, "r must be finite"),
-        ({"x": X[::-1].copy()}, ValueError, "x must be strictly increasing"),
         ({"x": X * (1 + 0.1 * (np.arange(X.size) % 2))}, ValueError, "x must be"),
-        ({"x": X + 1e-3 * X**2}, ValueError, "x must be uniformly spaced"),
-        ({"r": R0[:-1]}, ValueError, "same length"),
-        ({"r": "rough"}, TypeError, "r must be an array"),
-        ({"positions": [-0.01]}, ValueError, "positions"),
         ({"positions": [X[-1] - 0.5 * A_SEMI]}, ValueError, "positions"),
         ({"positions": [np.nan]}, ValueError, "positions"),
         ({"x": np.arange(1001) * 1e-3, "positions": [0.5]}, ResolutionError, "samples per"),
@@ -191,7 +182,8 @@ R0 = np.zeros(X.size)
     ],
 )
 def test_bad_input_raises_naming_parameter(kwargs, exc, match):
-    """Every bad input shall raise before any work, naming the parameter."""
+    """Every bad input shall raise before any work, naming the parameter (the checks every
+    model shares, of x, r, positions and the scene: validation/test_contract.py)."""
     call = {"scene": SCENE, "x": X, "r": R0, "positions": [0.025]} | kwargs
     scene, x, r = call.pop("scene"), call.pop("x"), call.pop("r")
     with pytest.raises(exc, match=match):
@@ -220,3 +212,18 @@ def test_semi_length_used_is_the_scene_hertz_length():
     assert math.isclose(A_SEMI, 5.307e-3, rel_tol=2e-4)
     g = window.transfer(SCENE, 4 * 5.307e-3)
     assert math.isclose(g, 2 / math.pi, rel_tol=1e-3)
+
+
+def test_time_domain_law_on_a_uniform_lift_is_hertz():
+    """The window's time-domain law shall give the Hertz law P0 ((delta0 + h)/delta0)^(3/2)
+    (seed Eq. 3) on a rail lifted uniformly by h, at any wheel position, to 1e-12, and 0 N
+    once the rail is lower than the approach."""
+    x = grid(2001)
+    d0, p0 = SCENE.approach, SCENE.load
+    for h in (0.0, 1e-6, -5e-6):
+        law = window.time_domain_law(SCENE, x, np.full(x.size, h), half_window=4 * A_SEMI)
+        for xc in (0.03, 0.0312345):
+            want = p0 * ((d0 + h) / d0) ** 1.5
+            assert_allclose(law.force(xc, d0), want, rtol=1e-12, atol=0, err_msg=f"{h}, {xc}")
+    law = window.time_domain_law(SCENE, x, np.full(x.size, -2 * d0), half_window=4 * A_SEMI)
+    assert law.force(0.03, d0) == 0.0
