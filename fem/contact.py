@@ -76,10 +76,9 @@ from filters.scene import Scene
 from meshes.block import TAGS, BlockLayout, MeshReport, build_flat_block, build_rough_block
 
 from .farfield import boussinesq_displacement
+from .options import METHODS, Options
 
-__all__ = ["METHODS", "ContactResult", "ContactModel"]
-
-METHODS = ("active-set", "penalty")
+__all__ = ["METHODS", "ContactPatch", "SolverStats", "ContactResult", "ContactModel"]
 
 #: Unit of the displacement unknown [m] (micrometre).
 DISPLACEMENT_UNIT = 1e-6
@@ -90,6 +89,71 @@ _counter = [0]
 def _prefix(name: str) -> str:
     _counter[0] += 1
     return f"fem_{name}{_counter[0]}_"
+
+
+def _ksp(matrix, name: str, ksp_type: str, pc_type: str):
+    """A KSP on ``matrix`` with a unique options prefix ``fem_<name><n>_``."""
+    ksp = PETSc.KSP().create(matrix.getComm())
+    ksp.setOptionsPrefix(_prefix(name))
+    ksp.setOperators(matrix)
+    ksp.setType(ksp_type)
+    ksp.getPC().setType(pc_type)
+    return ksp
+
+
+@dataclass(frozen=True)
+class ContactPatch:
+    """Where the wheel touches, from the nodal contact forces.
+
+    Attributes
+    ----------
+    extent_x, extent_y : float
+        Extent of the contact patch along x and y [m] (nodes in contact; biased by up to
+        one element).
+    semi_length, semi_width : float
+        Contact semi-axes from the second moments of the contact pressure [m]:
+        ``a^2 = 5 int p (x - x_bar)^2 / int p`` (exact for the Hertz ellipsoidal
+        pressure), likewise ``b`` with y.
+    centroid : float
+        Pressure centroid x_bar [m].
+    line_x, line_p : ndarray
+        Contact pressure [Pa] along the centre line y = 0 at x [m].
+    """
+
+    extent_x: float
+    extent_y: float
+    semi_length: float
+    semi_width: float
+    centroid: float
+    line_x: np.ndarray = field(repr=False, compare=False)
+    line_p: np.ndarray = field(repr=False, compare=False)
+
+
+@dataclass(frozen=True)
+class SolverStats:
+    """What one contact solve cost.
+
+    Attributes
+    ----------
+    method : str
+        Contact method (module docstring).
+    solves : int
+        Contact solves (far-field updates and load iterations).
+    residual : float
+        Final SNES residual norm [N].
+    wall_time, cpu_time : float
+        Time of this solve [s] (set-up excluded; see :attr:`ContactModel.setup_time`).
+    newton_iterations, linear_iterations : int
+        Totals over all the solves this result needed.
+    """
+
+    method: str
+    solves: int
+    residual: float
+    wall_time: float
+    cpu_time: float
+    newton_iterations: int = 0
+    linear_iterations: int = 0
 
 
 @dataclass(frozen=True, eq=False)
@@ -104,28 +168,12 @@ class ContactResult:
         Approach delta of the wheel [m], from the mean plane of the roughness.
     position : float
         Wheel-centre x_c [m].
-    extent_x, extent_y : float
-        Extent of the contact patch along x and y [m] (nodes in contact; biased by up
-        to one element).
-    semi_length, semi_width : float
-        Contact semi-axes from the second moments of the contact pressure [m]:
-        ``a^2 = 5 int p (x - x_bar)^2 / int p`` (exact for the Hertz ellipsoidal
-        pressure), likewise ``b`` with y.
-    centroid : float
-        Pressure centroid x_bar [m].
-    line_x, line_p : ndarray
-        Contact pressure [Pa] along the centre line y = 0 at x [m].
-    newton_iterations, linear_iterations : int
-        Totals over all the solves this result needed.
-    solves : int
-        Nonlinear solves (far-field updates and load iterations).
-    residual : float
-        Final SNES residual norm [N].
+    patch : ContactPatch
+        Extent, semi-axes, centroid and centre-line pressure of the contact.
+    solver : SolverStats
+        Iterations, residual and time of the solve.
     dofs : int
         Global number of displacement DOFs.
-    wall_time, cpu_time : float
-        Time of this solve [s] (set-up excluded; see :attr:`ContactModel.setup_time`).
-    method : str
     mesh : MeshReport
     far_field_load : float
         Load of the Boussinesq far-field condition used [N].
@@ -137,24 +185,19 @@ class ContactResult:
     force: float
     approach: float
     position: float
-    extent_x: float
-    extent_y: float
-    semi_length: float
-    semi_width: float
-    centroid: float
-    line_x: np.ndarray = field(repr=False)
-    line_p: np.ndarray = field(repr=False)
-    newton_iterations: int
-    linear_iterations: int
-    solves: int
-    residual: float
+    patch: ContactPatch
+    solver: SolverStats = field(repr=False)
     dofs: int
-    wall_time: float
-    cpu_time: float
-    method: str
     mesh: MeshReport = field(repr=False)
     far_field_load: float
     stiffness: float = float("nan")
+
+    def __getattr__(self, name: str):
+        # ``result.newton_iterations`` and ``result.residual`` read the solver's
+        # (reports/renders.py records them beside each stored field)
+        if name in ("newton_iterations", "residual"):
+            return getattr(self.solver, name)
+        raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
 
 
 def _default_petsc_options(method: str) -> dict:
@@ -224,17 +267,11 @@ class ContactModel:
         comm=MPI.COMM_WORLD,
     ):
         t0 = time.perf_counter()
-        if method not in METHODS:
-            raise ValueError(f"method must be one of {METHODS}, got {method!r}")
-        if geometry not in ("flat", "rough"):
-            raise ValueError(f"geometry must be 'flat' or 'rough', got {geometry!r}")
-        if degree not in (1, 2):
-            raise ValueError(f"degree must be 1 or 2, got {degree!r}")
-        if far_field not in ("boussinesq", "fixed"):
-            raise ValueError(f"far_field must be 'boussinesq' or 'fixed', got {far_field!r}")
+        # the same checks as every public call (fem.Options)
+        Options(
+            method=method, geometry=geometry, degree=degree, penalty=penalty, far_field=far_field
+        )
         self.far_field = far_field
-        if not penalty > 0:
-            raise ValueError(f"penalty must be > 0, got {penalty!r}")
         self.scene = scene
         self.layout = layout
         self.method = method
@@ -426,11 +463,7 @@ class ContactModel:
         self._L_lin_form = fem.form(self._L_lin)
         self._A_lin = fem_petsc.assemble_matrix(self._a_lin_form, bcs=self.bcs)
         self._A_lin.assemble()
-        self._ksp_lin = PETSc.KSP().create(self.comm)
-        self._ksp_lin.setOptionsPrefix(_prefix("hertz_guess"))
-        self._ksp_lin.setOperators(self._A_lin)
-        self._ksp_lin.setType("preonly")
-        self._ksp_lin.getPC().setType("lu")
+        self._ksp_lin = _ksp(self._A_lin, "hertz_guess", "preonly", "lu")
         self._ksp_lin.getPC().setFactorSolverType("mumps")
         self._b_lin = fem_petsc.create_vector(self.V)
         self._w_lin = fem.Function(self.V)
@@ -440,11 +473,7 @@ class ContactModel:
         bc_off = fem.dirichletbc(default_scalar_type(0.0), off, self.Q)
         self._M = fem_petsc.assemble_matrix(self._m_top, bcs=[bc_off], diag=1.0)
         self._M.assemble()
-        self._mksp = PETSc.KSP().create(self.comm)
-        self._mksp.setOptionsPrefix(_prefix("pressure"))
-        self._mksp.setOperators(self._M)
-        self._mksp.setType("cg")
-        self._mksp.getPC().setType("jacobi")
+        self._mksp = _ksp(self._M, "pressure", "cg", "jacobi")
         self._mksp.setTolerances(rtol=1e-12, atol=0.0, max_it=1000)
         self.pressure = fem.Function(self.Q, name="contact_pressure")
         self._r_el = fem_petsc.create_vector(self.V)
@@ -825,25 +854,23 @@ class ContactModel:
     def _result(self, m, approach, position, newton, linear, solves, res, t0, c0):
         self._check_edges(*m["box"])  # on the converged state only
         lx, lp = self._line()
+        patch = ContactPatch(m["ex"], m["ey"], m["a"], m["b"], m["xbar"], lx, lp)
+        stats = SolverStats(
+            method=self.method,
+            solves=int(solves),
+            residual=float(res),
+            wall_time=time.perf_counter() - t0,
+            cpu_time=time.process_time() - c0,
+            newton_iterations=int(newton),
+            linear_iterations=int(linear),
+        )
         return ContactResult(
             force=m["force"],
             approach=float(approach),
             position=float(position),
-            extent_x=m["ex"],
-            extent_y=m["ey"],
-            semi_length=m["a"],
-            semi_width=m["b"],
-            centroid=m["xbar"],
-            line_x=lx,
-            line_p=lp,
-            newton_iterations=int(newton),
-            linear_iterations=int(linear),
-            solves=int(solves),
-            residual=float(res),
+            patch=patch,
+            solver=stats,
             dofs=int(self.dofs),
-            wall_time=time.perf_counter() - t0,
-            cpu_time=time.process_time() - c0,
-            method=self.method,
             mesh=self.mesh_report,
             far_field_load=float(self._far_load),
         )

@@ -47,6 +47,8 @@ __all__ = [
     "SYMMETRIES",
     "MIN_ELEMENTS_PER_SEMI_LENGTH",
     "MIN_ELEMENTS_PER_WAVELENGTH",
+    "MIN_BLOCK_SIZE",
+    "check_block_size",
     "BlockLayout",
     "MeshReport",
     "block_layout",
@@ -66,13 +68,6 @@ TAGS: dict[str, int] = {
 }
 
 SYMMETRIES = ("quarter", "half", "full")
-
-#: A P2 mesh with fewer elements than this per contact semi-length is refused.
-MIN_ELEMENTS_PER_SEMI_LENGTH = 2.0
-#: ... and with fewer than this per shortest wavelength.
-MIN_ELEMENTS_PER_WAVELENGTH = 4.0
-#: Largest refined contact face, in squares of the element size (memory guard).
-MAX_ZONE_FACES = 20000.0
 
 
 @dataclass(frozen=True)
@@ -170,6 +165,41 @@ class MeshReport:
         )
 
 
+#: A P2 mesh with fewer elements than this per contact semi-length is refused.
+MIN_ELEMENTS_PER_SEMI_LENGTH = 2.0
+#: ... and with fewer than this per shortest wavelength.
+MIN_ELEMENTS_PER_WAVELENGTH = 4.0
+#: Largest refined contact face, in squares of the element size (memory guard).
+MAX_ZONE_FACES = 20000.0
+#: Smallest block extent beyond the refined zone, in contact semi-lengths a.
+MIN_BLOCK_SIZE = 4.0
+
+
+def check_block_size(block_size) -> float:
+    """Return ``block_size`` [semi-lengths a] as float after checking it is >= 4.
+
+    Raises
+    ------
+    TypeError
+        When it is not a real number.
+    ContactEdgeError
+        When it is below :data:`MIN_BLOCK_SIZE` (the truncated block then no longer
+        stands for the half-space; 10-20 are recommended).
+
+    Examples
+    --------
+    >>> check_block_size(20)
+    20.0
+    """
+    block_size = v.positive("block_size", block_size)
+    if block_size < MIN_BLOCK_SIZE:
+        raise ContactEdgeError(
+            f"block too small for the contact: block_size = {block_size!r} semi-lengths; "
+            f"at least {MIN_BLOCK_SIZE:g} are needed (10-20 recommended): raise block_size"
+        )
+    return block_size
+
+
 def block_layout(
     scene: Scene,
     *,
@@ -237,7 +267,7 @@ def block_layout(
     if symmetry not in SYMMETRIES:
         raise ValueError(f"symmetry must be one of {SYMMETRIES}, got {symmetry!r}")
     resolution = v.positive("resolution", resolution)
-    block_size = v.positive("block_size", block_size)
+    block_size = check_block_size(block_size)
     lam = float(shortest_wavelength)
     if not lam > 0:
         raise ValueError(f"shortest_wavelength must be > 0 [m], got {lam!r}")
@@ -256,11 +286,6 @@ def block_layout(
             f"semi-axis min(a, b) = {min(a, b):.4g} m (>= {MIN_ELEMENTS_PER_SEMI_LENGTH} "
             f"required) and {per_lam:.2f} per shortest wavelength {lam:.4g} m (>= "
             f"{MIN_ELEMENTS_PER_WAVELENGTH} required); raise resolution or lower element_size"
-        )
-    if block_size < 4.0:
-        raise ContactEdgeError(
-            f"block too small for the contact: block_size = {block_size!r} semi-lengths; "
-            "at least 4 are needed (10-20 recommended): raise block_size"
         )
     if zone is None:
         zone = (x0 - 1.25 * a, x1 + 1.25 * a)

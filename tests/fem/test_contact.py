@@ -41,18 +41,18 @@ def test_hertz_force_and_semi_length(hertz_model):
     _, res = hertz_model
     h = SCENE.hertz
     assert_allclose(res.force, h.load, rtol=5e-3, err_msg="force vs Hertz")
-    assert_allclose(res.semi_length, h.semi_length, rtol=1e-2, err_msg="a from 2nd moment")
-    assert_allclose(res.semi_width, h.semi_width, rtol=1e-2, err_msg="b from 2nd moment")
+    assert_allclose(res.patch.semi_length, h.semi_length, rtol=1e-2, err_msg="a from 2nd moment")
+    assert_allclose(res.patch.semi_width, h.semi_width, rtol=1e-2, err_msg="b from 2nd moment")
     # the node-based extent is biased by up to one element
-    assert abs(res.extent_x / 2 - h.semi_length) <= res.mesh.h_contact
+    assert abs(res.patch.extent_x / 2 - h.semi_length) <= res.mesh.h_contact
 
 
 def test_centre_line_pressure_is_hertzian(hertz_model):
     """The centre-line pressure shall peak near p0 = 3P/(2 pi a^2) at the centre."""
     _, res = hertz_model
     p0 = SCENE.peak_pressure
-    inside = res.line_x < 0.5 * SCENE.semi_length
-    assert_allclose(res.line_p[inside].max(), p0, rtol=0.1, err_msg="peak pressure")
+    inside = res.patch.line_x < 0.5 * SCENE.semi_length
+    assert_allclose(res.patch.line_p[inside].max(), p0, rtol=0.1, err_msg="peak pressure")
 
 
 def test_fields_written_for_pyvista(hertz_model, tmp_path):
@@ -91,7 +91,7 @@ def test_penalty_agrees_with_active_set(hertz_model):
     _, ref = hertz_model
     pen = fem.solve(SCENE, method="penalty", **COARSE)
     assert_allclose(pen.force, ref.force, rtol=3e-3, err_msg="penalty vs active-set")
-    assert pen.method == "penalty"
+    assert pen.solver.method == "penalty"
 
 
 def test_quarter_and_half_models_agree(hertz_model):
@@ -100,7 +100,7 @@ def test_quarter_and_half_models_agree(hertz_model):
     half = fem.solve(SCENE, symmetry="half", **COARSE)
     assert half.dofs > 1.5 * quarter.dofs
     assert_allclose(half.force, quarter.force, rtol=5e-3, err_msg="half vs quarter")
-    assert_allclose(half.centroid, 0.0, atol=0.02 * SCENE.semi_length, err_msg="centroid")
+    assert_allclose(half.patch.centroid, 0.0, atol=0.02 * SCENE.semi_length, err_msg="centroid")
 
 
 def test_load_control():
@@ -108,7 +108,7 @@ def test_load_control():
     sc = Scene(load=50e3)
     res = fem.solve(sc, mode="load", resolution=3)
     assert_allclose(res.force, 50e3, rtol=1.01e-4, err_msg="load balance")
-    assert_allclose(res.semi_length, sc.semi_length, rtol=1e-2, err_msg="a at 50 kN")
+    assert_allclose(res.patch.semi_length, sc.semi_length, rtol=1e-2, err_msg="a at 50 kN")
 
 
 def test_forced_non_convergence_raises():
@@ -209,7 +209,7 @@ def test_sweep_reuses_one_mesh_and_is_shift_invariant():
     assert_allclose(sw.approach, sw.approach[1], rtol=2e-3, err_msg="shift invariance")
     assert_allclose(sw.approach, sc.approach, rtol=1e-2, err_msg="Hertz approach")
     assert_allclose(
-        [r.centroid for r in sw.results],
+        [r.patch.centroid for r in sw.results],
         pos,
         atol=0.02 * sc.semi_length,
         err_msg="pressure centroid follows the wheel",
@@ -268,7 +268,11 @@ def test_hertz_mesh_convergence():
     for n in (3.0, 4.5, 6.0):
         r = fem.solve(SCENE, resolution=n)
         rows.append(
-            (r.mesh.h_contact, abs(r.force / h.load - 1), abs(r.semi_length / h.semi_length - 1))
+            (
+                r.mesh.h_contact,
+                abs(r.force / h.load - 1),
+                abs(r.patch.semi_length / h.semi_length - 1),
+            )
         )
     hs, ef, ea = map(np.array, zip(*rows, strict=True))
     order = np.polyfit(np.log(hs), np.log(ef), 1)[0]
@@ -281,7 +285,7 @@ def test_load_control_target():
     """At 50 kN the semi-length shall be within 0.1 % of Hertz's 5.307 mm (resolution 6)."""
     sc = Scene(load=50e3)
     res = fem.solve(sc, mode="load", resolution=6)
-    assert_allclose(res.semi_length, sc.semi_length, rtol=1e-3, err_msg="a at 50 kN")
+    assert_allclose(res.patch.semi_length, sc.semi_length, rtol=1e-3, err_msg="a at 50 kN")
 
 
 @pytest.mark.slow

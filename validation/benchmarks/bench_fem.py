@@ -29,75 +29,55 @@ def _timed(fn):
     return out, time.perf_counter() - t0, time.process_time() - c0
 
 
-def study_hertz(resolution: float = 6.0) -> list[dict]:
-    """Smooth half-space at delta = 40 um: force and semi-length against Hertz, timed."""
+def _against_hertz(sc: Scene, **options) -> tuple[dict, object]:
+    """Time ``fem.solve(sc, **options)`` (smooth surface); return the columns the Hertz
+    studies share (DOFs, element size, force and semi-length errors, cost) and the result."""
     import fem
 
-    sc = Scene(approach=40e-6)
-    res, wall, cpu = _timed(lambda: fem.solve(sc, resolution=resolution))
+    res, wall, cpu = _timed(lambda: fem.solve(sc, **options))
     h = sc.hertz
+    row = {
+        "dofs": res.dofs,
+        "h_mm": res.mesh.h_contact * 1e3,
+        "force_err": res.force / h.load - 1.0,
+        "a_err": res.patch.semi_length / h.semi_length - 1.0,
+        "newton": res.solver.newton_iterations,
+        "solves": res.solver.solves,
+        "wall_s": wall,
+        "cpu_s": cpu,
+    }
+    return row, res
+
+
+def study_hertz(resolution: float = 6.0) -> list[dict]:
+    """Smooth half-space at delta = 40 um: force and semi-length against Hertz, timed."""
+    sc = Scene(approach=40e-6)
+    row, res = _against_hertz(sc, resolution=resolution)
+    extra = {"force_N": res.force, "hertz_N": sc.hertz.load, "a_mm": res.patch.semi_length * 1e3}
     return [
-        {
-            "case": "approach 40 um",
-            "dofs": res.dofs,
-            "force_N": res.force,
-            "hertz_N": h.load,
-            "force_err": res.force / h.load - 1.0,
-            "a_mm": res.semi_length * 1e3,
-            "a_err": res.semi_length / h.semi_length - 1.0,
-            "newton": res.newton_iterations,
-            "solves": res.solves,
-            "wall_s": wall,
-            "cpu_s": cpu,
-            "ratio_to_10s": wall / TARGET_SECONDS,
-        }
+        {"case": "approach 40 um", **extra, **row, "ratio_to_10s": row["wall_s"] / TARGET_SECONDS}
     ]
 
 
 def study_load(resolution: float = 6.0, load: float = 50e3) -> list[dict]:
     """Constant load 50 kN: contact semi-length against Hertz (5.307 mm)."""
-    import fem
-
     sc = Scene(load=load)
-    res, wall, cpu = _timed(lambda: fem.solve(sc, mode="load", resolution=resolution))
-    h = sc.hertz
-    return [
-        {
-            "case": f"load {load / 1e3:g} kN",
-            "dofs": res.dofs,
-            "force_N": res.force,
-            "approach_um": res.approach * 1e6,
-            "approach_err": res.approach / h.approach - 1.0,
-            "a_mm": res.semi_length * 1e3,
-            "a_err": res.semi_length / h.semi_length - 1.0,
-            "newton": res.newton_iterations,
-            "solves": res.solves,
-            "wall_s": wall,
-            "cpu_s": cpu,
-        }
-    ]
+    row, res = _against_hertz(sc, mode="load", resolution=resolution)
+    extra = {
+        "force_N": res.force,
+        "approach_um": res.approach * 1e6,
+        "approach_err": res.approach / sc.hertz.approach - 1.0,
+        "a_mm": res.patch.semi_length * 1e3,
+    }
+    return [{"case": f"load {load / 1e3:g} kN", **extra, **row}]
 
 
 def study_mesh(resolutions=(3.0, 4.0, 6.0, 8.0), method: str = "active-set") -> list[dict]:
     """Observed-order mesh study against Hertz at delta = 40 um (quarter model)."""
-    import fem
-
     sc = Scene(approach=40e-6)
-    h = sc.hertz
-    rows = []
-    for n in resolutions:
-        res, wall, cpu = _timed(lambda n=n: fem.solve(sc, resolution=n, method=method))
-        rows.append(
-            {
-                "resolution": n,
-                "h_mm": res.mesh.h_contact * 1e3,
-                "dofs": res.dofs,
-                "force_err": res.force / h.load - 1.0,
-                "a_err": res.semi_length / h.semi_length - 1.0,
-                "wall_s": wall,
-                "cpu_s": cpu,
-            }
-        )
+    rows = [
+        {"resolution": n, **_against_hertz(sc, resolution=n, method=method)[0]} for n in resolutions
+    ]
     hs = np.array([r["h_mm"] for r in rows])
     e = np.abs([r["force_err"] for r in rows])
     order = np.polyfit(np.log(hs), np.log(np.maximum(e, 1e-12)), 1)[0]
@@ -108,57 +88,26 @@ def study_mesh(resolutions=(3.0, 4.0, 6.0, 8.0), method: str = "active-set") -> 
 
 def study_block(sizes=(5.0, 10.0, 20.0, 40.0), resolution: float = 4.0) -> list[dict]:
     """Block-size study: Boussinesq far field against a fixed far field."""
-    import fem
-
     sc = Scene(approach=40e-6)
-    h = sc.hertz
-    rows = []
-    for far in ("boussinesq", "fixed"):
-        for L in sizes:
-            res, wall, cpu = _timed(
-                lambda L=L, far=far: fem.solve(
-                    sc, resolution=resolution, block_size=L, far_field=far
-                )
-            )
-            rows.append(
-                {
-                    "far_field": far,
-                    "block_size_a": L,
-                    "dofs": res.dofs,
-                    "force_err": res.force / h.load - 1.0,
-                    "a_err": res.semi_length / h.semi_length - 1.0,
-                    "solves": res.solves,
-                    "wall_s": wall,
-                    "cpu_s": cpu,
-                }
-            )
-    return rows
+    return [
+        {
+            "far_field": far,
+            "block_size_a": size,
+            **_against_hertz(sc, resolution=resolution, block_size=size, far_field=far)[0],
+        }
+        for far in ("boussinesq", "fixed")
+        for size in sizes
+    ]
 
 
 def study_penalty(factors=(1e1, 1e2, 1e3, 1e4), resolution: float = 6.0) -> list[dict]:
     """Penalty study against Hertz and against the active-set solution on the same mesh."""
-    import fem
-
     sc = Scene(approach=40e-6)
-    h = sc.hertz
-    ref = fem.solve(sc, resolution=resolution)
+    _, ref = _against_hertz(sc, resolution=resolution, method="active-set")
     rows = []
     for k in factors:
-        res, wall, cpu = _timed(
-            lambda k=k: fem.solve(sc, resolution=resolution, method="penalty", penalty=k)
-        )
-        rows.append(
-            {
-                "penalty": k,
-                "dofs": res.dofs,
-                "force_err": res.force / h.load - 1.0,
-                "vs_active_set": res.force / ref.force - 1.0,
-                "a_err": res.semi_length / h.semi_length - 1.0,
-                "newton": res.newton_iterations,
-                "wall_s": wall,
-                "cpu_s": cpu,
-            }
-        )
+        row, res = _against_hertz(sc, resolution=resolution, method="penalty", penalty=k)
+        rows.append({"penalty": k, "vs_active_set": res.force / ref.force - 1.0, **row})
     return rows
 
 
@@ -269,9 +218,9 @@ def study_dipped(
             "r_um": float(np.interp(p, x, r)) * 1e6,
             "q_um": qq * 1e6,
             "force_N": res.force,
-            "newton": res.newton_iterations,
-            "solves": res.solves,
-            "cpu_s": res.cpu_time,
+            "newton": res.solver.newton_iterations,
+            "solves": res.solver.solves,
+            "cpu_s": res.solver.cpu_time,
         }
         for p, qq, res in zip(pos, q, sw.results, strict=True)
     ]
