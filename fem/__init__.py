@@ -24,7 +24,10 @@ Layout
 :mod:`fem.grouping` (positions sharing a mesh, symmetry), :mod:`fem.predictor`
 (starting approach of the next position), :mod:`fem.build` (mesh and model),
 :mod:`fem.sweep` (many positions and the two questions), :mod:`fem.contact` (the
-DOLFINx/PETSc solver), :mod:`fem.farfield` and :mod:`fem._profile` (numpy helpers).
+DOLFINx/PETSc model and its SNES paths), :mod:`fem.condensed` (the block factorised once,
+the contact on its face) and :mod:`fem.complementarity` (the face problem),
+:mod:`fem.costs` (:func:`statistics`: solver path and factorisation counts),
+:mod:`fem.farfield` and :mod:`fem._profile` (numpy helpers).
 """
 
 from __future__ import annotations
@@ -33,6 +36,7 @@ from filters.models import ModelInfo, register
 
 from .build import build_model
 from .checks import HALF_WINDOW
+from .costs import statistics
 from .options import Options
 from .sweep import SweepResult, blocked_force, equivalent_roughness, solve, sweep, write_fields
 
@@ -46,6 +50,7 @@ __all__ = [
     "SweepResult",
     "write_fields",
     "HALF_WINDOW",
+    "statistics",
 ]
 
 #: The finite-element model's registry entry (importing ``fem`` registers it).

@@ -58,10 +58,20 @@ def shortest_wavelength(x: np.ndarray | None, r: np.ndarray | None, *, level: fl
 
 
 def is_even_about(x, r, centre: float, half_window: float, lateral=None) -> bool:
-    """True when r(centre + s) == r(centre - s) for |s| <= half_window (to 2e-3 of max|r|)."""
+    """True when r(centre + s) == r(centre - s) for |s| <= half_window (to 2e-3 of max|r|).
+
+    Only the sampled profile is tested: s stops at the nearer end of ``x``. Beyond the
+    ends the surface is held at its end values (:func:`surface_function`), which is not
+    even about a trough near the middle of a profile; the contact never gets there (the
+    positions lie at least 3a inside the ends, and a contact reaching the refined zone's
+    edge is refused).
+    """
     if x is None:
         return True
-    s = np.linspace(0.0, half_window, 201)
+    reach = min(float(half_window), centre - float(x[0]), float(x[-1]) - centre)
+    if reach <= 0.0:
+        return False
+    s = np.linspace(0.0, reach, 201)
     rr = np.asarray(r, dtype=float)
     lines = [rr] if rr.ndim == 1 else [rr[:, j] for j in range(rr.shape[1])]
     scale = max(float(np.max(np.abs(rr))), 1e-300)

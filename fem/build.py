@@ -54,8 +54,20 @@ def build_model(
     return model_for(scene, profile, opts, approach)
 
 
-def model_for(scene: Scene, profile: Profile, opts: Options, approach: float | None):
-    """:func:`build_model` on checked inputs (a :class:`fem.checks.Profile`)."""
+def model_for(
+    scene: Scene,
+    profile: Profile,
+    opts: Options,
+    approach: float | None,
+    *,
+    translated: bool = False,
+):
+    """:func:`build_model` on checked inputs (a :class:`fem.checks.Profile`).
+
+    With ``translated`` the positions are the members of a translated quarter model
+    (:class:`fem.grouping.MeshGroup`): the block is built at the first one with a refined
+    zone that holds each member's contact relative to its own position.
+    """
     from mpi4py import MPI
 
     from meshes.block import block_layout
@@ -65,19 +77,32 @@ def model_for(scene: Scene, profile: Profile, opts: Options, approach: float | N
     x, r, lateral, pos = profile
     comm = MPI.COMM_WORLD if opts.comm is None else opts.comm
     surface = surface_function(x, r, lateral)
-    symmetry = choose_symmetry(opts.symmetry, profile, scene.semi_length)
     # at constant load the wheel rests on the local surface: size the zone for an
     # overlap of delta0 below the highest point under the wheel
     d_est = scene.approach if approach is None else v.positive("approach", approach)
-    zone, width = contact_zone(
-        scene, surface, pos, d_est, margin=opts.zone_margin, constant_load=approach is None
-    )
+
+    def zone_of(points):
+        return contact_zone(
+            scene, surface, points, d_est, margin=opts.zone_margin, constant_load=approach is None
+        )
+
+    if translated:
+        x0 = float(pos[0])
+        parts = [zone_of(pos[i : i + 1]) for i in range(pos.size)]
+        lo = x0 + min(z[0] - p for (z, _), p in zip(parts, pos, strict=True))
+        hi = x0 + max(z[1] - p for (z, _), p in zip(parts, pos, strict=True))
+        zone, width, x_range = (lo, hi), max(w for _, w in parts), (x0, x0)
+        symmetry = "quarter"
+    else:
+        symmetry = choose_symmetry(opts.symmetry, profile, scene.semi_length)
+        zone, width = zone_of(pos)
+        x_range = (float(pos.min()), float(pos.max()))
     layout = block_layout(
         scene,
         resolution=opts.resolution,
         block_size=opts.block_size,
         symmetry=symmetry,
-        x_range=(float(pos.min()), float(pos.max())),
+        x_range=x_range,
         zone=zone,
         zone_width=width,
         shortest_wavelength=shortest_wavelength(x, r),

@@ -26,6 +26,13 @@ rough surface is meshed) with vertical displacement ``u_z`` satisfies
 
 Methods
 -------
+``"condensed"`` (default)
+    The same discrete problem as ``"active-set"`` (the bound on every vertical DOF of
+    the contact face, the contact forces its multipliers), solved on the face: the
+    elastic matrix is factorised once per mesh and the contact conditions are a linear
+    complementarity problem on the refined zone's contact DOFs (:mod:`fem.condensed`,
+    :mod:`fem.complementarity`); at constant load the total load is one more equation,
+    so no load iterations are needed.
 ``"active-set"``
     PETSc SNES variational inequality ``vinewtonrsls`` (reduced-space active set)
     with the upper bound ``u_z <= h - delta - z_s`` on every vertical DOF of the
@@ -140,11 +147,20 @@ class SolverStats:
     solves : int
         Contact solves (far-field updates and load iterations).
     residual : float
-        Final SNES residual norm [N].
+        Final residual norm [N]: SNES's, or ``||A u - b + E lambda||`` of the recovered
+        field on the condensed path.
     wall_time, cpu_time : float
         Time of this solve [s] (set-up excluded; see :attr:`ContactModel.setup_time`).
     newton_iterations, linear_iterations : int
-        Totals over all the solves this result needed.
+        SNES Newton and KSP iterations, totals over the solves (SNES paths; 0 condensed).
+    active_set_iterations : int
+        Active-set (pivoting) iterations on the contact face (condensed path; 0 else).
+    factorisations : int
+        LU factorisations this result needed: one per Newton step on the SNES paths
+        (vinewtonrsls factorises the reduced Jacobian at each); 0 on the condensed path,
+        whose one factorisation per mesh is in :meth:`ContactModel.statistics`.
+    rhs_solves : int
+        Back-substitutions (right-hand sides) with the factorised matrix.
     """
 
     method: str
@@ -154,6 +170,9 @@ class SolverStats:
     cpu_time: float
     newton_iterations: int = 0
     linear_iterations: int = 0
+    active_set_iterations: int = 0
+    factorisations: int = 0
+    rhs_solves: int = 0
 
 
 @dataclass(frozen=True, eq=False)
@@ -228,7 +247,7 @@ class ContactModel:
         Block geometry and sizes (:func:`meshes.block.block_layout`).
     surface : callable or None
         ``surface(x, y) -> r`` [m], the roughness height; None for a smooth surface.
-    method : {"active-set", "penalty"}
+    method : {"condensed", "active-set", "penalty"}
         Contact method (module docstring).
     geometry : {"flat", "rough"}
         ``"flat"``: flat top, the roughness enters the gap (one mesh serves every
@@ -238,7 +257,8 @@ class ContactModel:
     penalty : float
         Dimensionless penalty factor, kappa = penalty * E_eff / h_c, > 0.
     petsc_options : dict or None
-        Extra SNES/KSP options (merged over the defaults: MUMPS LU, basic line search).
+        Extra SNES/KSP options (merged over the defaults: MUMPS LU, basic line search);
+        on the condensed path only the ``mat_mumps_*`` ones apply (its factorisation).
     far_field_rtol : float
         Relative mismatch between the computed load and the far-field load below
         which the approach-controlled solve stops, > 0.
@@ -256,7 +276,7 @@ class ContactModel:
         layout: BlockLayout,
         surface: Callable | None = None,
         *,
-        method: str = "active-set",
+        method: str = "condensed",
         geometry: str = "flat",
         degree: int = 2,
         penalty: float = 1e3,
@@ -290,6 +310,7 @@ class ContactModel:
         self._build_solvers(petsc_options)
         self._have_guess = False
         self._position = math.nan
+        self.surface_shift = 0.0
         self.setup_time = time.perf_counter() - t0
 
     # ------------------------------------------------------------------ set-up
@@ -435,6 +456,39 @@ class ContactModel:
         self._m_top = fem.form(pq * qq * ds)
 
     def _build_solvers(self, petsc_options: dict | None) -> None:
+        self._tally = {"factorisations": 0, "rhs_solves": 0, "factor_nnz": 0}
+        if self.method == "condensed":
+            self._build_condensed(petsc_options)
+        else:
+            self._build_snes(petsc_options)
+        # pressure projection on the contact face (identity off the face)
+        n_q = self.Q.dofmap.index_map.size_local + self.Q.dofmap.index_map.num_ghosts
+        off = np.setdiff1d(np.arange(n_q, dtype=np.int32), self._q_top)
+        bc_off = fem.dirichletbc(default_scalar_type(0.0), off, self.Q)
+        self._M = fem_petsc.assemble_matrix(self._m_top, bcs=[bc_off], diag=1.0)
+        self._M.assemble()
+        self._mksp = _ksp(self._M, "pressure", "cg", "jacobi")
+        self._mksp.setTolerances(rtol=1e-12, atol=0.0, max_it=1000)
+        self.pressure = fem.Function(self.Q, name="contact_pressure")
+        self._r_el = fem_petsc.create_vector(self.V)
+
+    def _assemble_linear(self) -> None:
+        """The elastic matrix with the boundary conditions (it never changes)."""
+        self._a_lin_form = fem.form(self._a_lin)
+        self._L_lin_form = fem.form(self._L_lin)
+        self._A_lin = fem_petsc.assemble_matrix(self._a_lin_form, bcs=self.bcs)
+        self._A_lin.assemble()
+
+    def _build_condensed(self, petsc_options: dict | None) -> None:
+        from .condensed import CondensedContact
+
+        self.petsc_options = dict(petsc_options or {})
+        self.problem = self.snes = None
+        self._assemble_linear()
+        self._condensed = CondensedContact(self, petsc_options=self.petsc_options)
+        self._face = None
+
+    def _build_snes(self, petsc_options: dict | None) -> None:
         opts = _default_petsc_options(self.method)
         # absolute floor of the residual [N]: 1e-9 of the nominal load, well above the
         # round-off floor (~1e-11 N) at which the active set can cycle
@@ -459,24 +513,11 @@ class ContactModel:
         self.snes = snes
         # linear elastic solve under the Hertz pressure (starting guesses): the matrix
         # does not change, so it is factorised once for the life of the model
-        self._a_lin_form = fem.form(self._a_lin)
-        self._L_lin_form = fem.form(self._L_lin)
-        self._A_lin = fem_petsc.assemble_matrix(self._a_lin_form, bcs=self.bcs)
-        self._A_lin.assemble()
+        self._assemble_linear()
         self._ksp_lin = _ksp(self._A_lin, "hertz_guess", "preonly", "lu")
         self._ksp_lin.getPC().setFactorSolverType("mumps")
         self._b_lin = fem_petsc.create_vector(self.V)
         self._w_lin = fem.Function(self.V)
-        # pressure projection on the contact face (identity off the face)
-        n_q = self.Q.dofmap.index_map.size_local + self.Q.dofmap.index_map.num_ghosts
-        off = np.setdiff1d(np.arange(n_q, dtype=np.int32), self._q_top)
-        bc_off = fem.dirichletbc(default_scalar_type(0.0), off, self.Q)
-        self._M = fem_petsc.assemble_matrix(self._m_top, bcs=[bc_off], diag=1.0)
-        self._M.assemble()
-        self._mksp = _ksp(self._M, "pressure", "cg", "jacobi")
-        self._mksp.setTolerances(rtol=1e-12, atol=0.0, max_it=1000)
-        self.pressure = fem.Function(self.Q, name="contact_pressure")
-        self._r_el = fem_petsc.create_vector(self.V)
 
     # ------------------------------------------------------------------ pieces
     def _set_position(self, xc: float) -> None:
@@ -517,6 +558,43 @@ class ContactModel:
         value = 1.0 if on else 0.0
         self.rscale.value = value  # the next solve moves its guess with the new bound
 
+    def shift_surface(self, shift: float) -> None:
+        """Put the roughness at ``surface(x + shift, y)`` [m] (flat-topped block only).
+
+        A wheel at x_c on the shifted surface sees what a wheel at x_c + shift sees on
+        the original one: a translated quarter model (:mod:`fem.grouping`) serves a
+        crest and a trough on one mesh this way.
+        """
+        shift = float(shift)
+        if shift == self.surface_shift:
+            return
+        if self.geometry == "rough":
+            raise ValueError("shift_surface needs geometry='flat' (the rough surface is meshed)")
+        self.zs.interpolate(lambda p: self.surface(p[0] + shift, p[1]))
+        self.zs.x.scatter_forward()
+        self.contact_zs = self.zs.x.array[self._contact_q]
+        self.surface_shift = shift
+
+    def statistics(self) -> dict:
+        """What this model cost so far: mesh, factorisations, back-substitutions (JSON-ready).
+
+        On the condensed path: its one MUMPS factorisation (time, entries in the factors,
+        memory, flops), the size of the condensed face and the right-hand sides solved;
+        on the SNES paths: the LU factorisations (one per Newton step, and one for the
+        linear starting guess), the right-hand sides and the largest factor (INFOG(29)).
+        """
+        out = {
+            "method": self.method,
+            "dofs": int(self.dofs),
+            "symmetry": self.layout.symmetry,
+            "setup_time_s": float(self.setup_time),
+        }
+        if self.method == "condensed":
+            out.update(self._condensed.statistics())
+        else:
+            out.update({k: int(v) for k, v in self._tally.items()})
+        return out
+
     def _set_far_load(self, load: float) -> None:
         arr = self.g_far.x.array.reshape(-1, 3)
         scale = 0.0 if self.far_field == "fixed" else load / self.scale
@@ -555,7 +633,10 @@ class ContactModel:
         b.ghostUpdate(addv=PETSc.InsertMode.ADD, mode=PETSc.ScatterMode.REVERSE)
         fem_petsc.set_bc(b, self.bcs)
         ksp = self._ksp_lin
+        if self._tally["rhs_solves"] == 0:
+            self._tally["factorisations"] += 1  # the first solve factorises
         ksp.solve(b, self._w_lin.x.petsc_vec)
+        self._tally["rhs_solves"] += 1
         if ksp.getConvergedReason() <= 0:
             raise ConvergenceError(
                 "linear Hertz-pressure guess did not converge",
@@ -575,6 +656,8 @@ class ContactModel:
         solution (one back-substitution each).
         """
         self._set_far_load(load)
+        if self.method == "condensed":  # no starting guess: the face problem is direct
+            return
         xc = float(self.xc.value)
         if not self._have_guess:
             self._uh = self._linear_hertz(load)
@@ -618,6 +701,9 @@ class ContactModel:
         return self.comm.allreduce(g, op=MPI.MIN)
 
     def _nonlinear_solve(self) -> tuple[int, int, float]:
+        if self.method == "condensed":
+            self._face = self._condensed.face(self._far_load)
+            return self._face.iterations, 0, math.nan
         self._translate_guess()
         self._last_bound = self._bound()
         if self.method == "active-set":
@@ -645,7 +731,24 @@ class ContactModel:
                 iterations=snes.getKSP().getIterationNumber(),
                 residual=snes.getKSP().getResidualNorm(),
             )
+        self._tally["factorisations"] += its  # one reduced Jacobian per Newton step
+        self._tally["rhs_solves"] += snes.getLinearSolveIterations()
+        if its > 0 and snes.getKSP().getPC().getType() == "lu":
+            nnz = snes.getKSP().getPC().getFactorMatrix().getMumpsInfog(29)
+            self._tally["factor_nnz"] = max(self._tally["factor_nnz"], int(nnz))
         return its, snes.getLinearSolveIterations(), res
+
+    def _finish(self, residual: float) -> float:
+        """Recover the full field of a condensed solution (its residual [N]); else as is."""
+        if self.method != "condensed":
+            return residual
+        return self._condensed.recover(self._face, self._far_load)
+
+    def _contact_forces(self) -> np.ndarray:
+        """Contact force on the block at each contact DOF, downward positive [N]."""
+        if self.method == "condensed":
+            return self._condensed.contact_forces(self._face)
+        return self._nodal_forces()
 
     def _nodal_forces(self) -> np.ndarray:
         """Contact force on the block at each contact DOF, downward positive [N]."""
@@ -659,6 +762,8 @@ class ContactModel:
         return -arr[self.contact_dofs].copy()
 
     def _active(self) -> np.ndarray:
+        if self.method == "condensed":
+            return self._condensed.contact_active(self._face)
         gap = self._bound() - self.scale * self.u.x.array[self.contact_dofs]
         tol = 1e-9 * max(float(self.scene.approach), 1e-12)
         if self.method == "active-set":
@@ -667,7 +772,7 @@ class ContactModel:
 
     def _measure(self) -> dict:
         comm = self.comm
-        f = self._nodal_forces()
+        f = self._contact_forces()
         xyz = self.contact_xyz
         xc = float(self.xc.value)
         sym = self.layout.symmetry
@@ -735,15 +840,22 @@ class ContactModel:
 
     def _line(self) -> tuple[np.ndarray, np.ndarray]:
         """Project the nodal forces to a pressure field; return the centre line."""
-        f = self._nodal_forces()
+        f = self._contact_forces()
         b = self._M.createVecRight()
         arr = b.getArray()
         arr[:] = 0.0
         arr[self._contact_q] = f  # contact DOFs are owned
         p = self.pressure.x.petsc_vec
         self._mksp.solve(b, p)
-        self.pressure.x.scatter_forward()
         b.destroy()
+        if self._mksp.getConvergedReason() <= 0:
+            raise ConvergenceError(
+                "pressure projection on the contact face did not converge",
+                reason=self._mksp.getConvergedReason(),
+                iterations=self._mksp.getIterationNumber(),
+                residual=self._mksp.getResidualNorm(),
+            )
+        self.pressure.x.scatter_forward()
         qxyz = self.Q.tabulate_dof_coordinates()
         top = self._q_top
         n_owned = self.Q.dofmap.index_map.size_local
@@ -761,6 +873,7 @@ class ContactModel:
     def solve_approach(self, approach: float, position: float, *, far_load=None):
         """Solve with the wheel at ``approach`` [m] and centre ``position`` [m]."""
         t0, c0 = time.perf_counter(), time.process_time()
+        rhs0 = self._rhs_count()
         self._set_position(position)
         self.delta.value = approach
         if far_load is None:
@@ -788,7 +901,9 @@ class ContactModel:
                 iterations=solves,
                 residual=mismatch,
             )
-        return self._result(m, approach, position, newton, linear, solves, res, t0, c0)
+        res = self._finish(res)
+        counts = self._counts(newton, linear, rhs0)
+        return self._result(m, approach, position, res, t0, c0, solves=solves, **counts)
 
     def solve_load(
         self,
@@ -809,11 +924,14 @@ class ContactModel:
         so the convergence stays superlinear when the steps become small).
         """
         t0, c0 = time.perf_counter(), time.process_time()
+        rhs0 = self._rhs_count()
         self._set_position(position)
         sc = self.scene
         d = approach_guess if approach_guess is not None else sc.with_load(load).approach
         self.delta.value = d
         self._start(load)
+        if self.method == "condensed":
+            return self._solve_load_condensed(load, position, load_rtol, t0, c0, rhs0)
         newton = linear = solves = 0
         prev = None
         k_est = None if stiffness_guess is None else float(stiffness_guess)
@@ -847,22 +965,68 @@ class ContactModel:
                 iterations=solves,
                 residual=abs(err),
             )
-        out = self._result(m, d, position, newton, linear, solves, res, t0, c0)
+        counts = self._counts(newton, linear, rhs0)
+        out = self._result(m, d, position, res, t0, c0, solves=solves, **counts)
         k_out = k_est if k_est is not None else sc.with_load(load).stiffness
         return dataclasses.replace(out, stiffness=float(k_out))
 
-    def _result(self, m, approach, position, newton, linear, solves, res, t0, c0):
+    def _solve_load_condensed(self, load, position, load_rtol, t0, c0, rhs0):
+        """Constant load on the condensed face: the total load is one more equation, so
+        the approach comes out of one face solve (no load iterations) together with the
+        exact contact stiffness of the active set."""
+        d_ref = float(self.delta.value)
+        self._face = self._condensed.face(load, total=load / self.symmetry_factor)
+        d = d_ref + self._face.shift * self.scale
+        self.delta.value = d  # the face's gaps now hold for the wheel at d
+        res = self._condensed.recover(self._face, load)
+        m = self._measure()
+        if not abs(m["force"] - load) <= load_rtol * load:
+            raise ConvergenceError(
+                "condensed load balance missed the load",
+                reason="load-balance",
+                iterations=self._face.iterations,
+                residual=abs(m["force"] - load),
+            )
+        out = self._result(
+            m,
+            d,
+            position,
+            res,
+            t0,
+            c0,
+            solves=1,
+            **self._counts(self._face.iterations, 0, rhs0),
+        )
+        k = self._face.stiffness * self.symmetry_factor / self.scale
+        return dataclasses.replace(out, stiffness=float(k))
+
+    def _rhs_count(self) -> int:
+        if self.method == "condensed":
+            return self._condensed.rhs_solves
+        return self._tally["rhs_solves"]
+
+    def _counts(self, iterations: int, linear: int, rhs0: int) -> dict:
+        """The counters of one result (:class:`SolverStats` fields)."""
+        rhs = self._rhs_count() - rhs0
+        if self.method == "condensed":
+            return {"active_set_iterations": int(iterations), "rhs_solves": rhs}
+        return {
+            "newton_iterations": int(iterations),
+            "linear_iterations": int(linear),
+            "factorisations": int(iterations),
+            "rhs_solves": rhs,
+        }
+
+    def _result(self, m, approach, position, res, t0, c0, **counts):
         self._check_edges(*m["box"])  # on the converged state only
         lx, lp = self._line()
         patch = ContactPatch(m["ex"], m["ey"], m["a"], m["b"], m["xbar"], lx, lp)
         stats = SolverStats(
             method=self.method,
-            solves=int(solves),
             residual=float(res),
             wall_time=time.perf_counter() - t0,
             cpu_time=time.process_time() - c0,
-            newton_iterations=int(newton),
-            linear_iterations=int(linear),
+            **counts,
         )
         return ContactResult(
             force=m["force"],
@@ -908,6 +1072,9 @@ class ContactModel:
 
     def close(self) -> None:
         """Destroy PETSc objects collectively (call on every rank before exit)."""
+        cond = getattr(self, "_condensed", None)
+        if cond is not None:
+            cond.close()
         for obj in ("_mksp", "_M", "_r_el", "_lb", "_ub", "_ksp_lin", "_A_lin", "_b_lin"):
             o = getattr(self, obj, None)
             if o is not None:

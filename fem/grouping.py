@@ -2,12 +2,31 @@
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 
 from ._profile import SEARCH_HALF_WIDTH, is_even_about, is_even_in_y
 from .checks import Profile
 
-__all__ = ["group_positions", "choose_symmetry"]
+__all__ = ["MeshGroup", "group_positions", "choose_symmetry", "plan_meshes"]
+
+
+class MeshGroup(NamedTuple):
+    """Positions that share one mesh.
+
+    Attributes
+    ----------
+    indices : ndarray
+        Indices of the positions (into the sweep's positions, in solve order).
+    translated : bool
+        True for a quarter model built at the first position and reused at the others
+        by moving the roughness under the wheel instead of the wheel over it (each
+        position is even about itself; the flat-topped block does not change).
+    """
+
+    indices: np.ndarray
+    translated: bool = False
 
 
 def group_positions(positions: np.ndarray, span: float) -> list[np.ndarray]:
@@ -62,3 +81,45 @@ def choose_symmetry(requested: str, profile: Profile, semi_length: float) -> str
     if requested in ("quarter", "half") and not even_y:
         raise ValueError(f"symmetry={requested!r} needs roughness even in y")
     return requested
+
+
+def plan_meshes(
+    groups: list[np.ndarray], profile: Profile, symmetry: str, geometry: str, semi_length: float
+) -> list[MeshGroup]:
+    """The meshes of a sweep: the runs of :func:`group_positions`, with every lone position
+    that gets a quarter model (a crest or a trough, a smooth surface) gathered into ONE
+    translated quarter model (:class:`MeshGroup`), so that one mesh and one factorisation
+    serve them all (flat-topped block only: a meshed rough surface is not translatable).
+
+    Examples
+    --------
+    Crest and trough of a cosine share one quarter mesh; a position between them gets
+    its own (half) mesh:
+
+    >>> from fem.checks import Profile
+    >>> x = np.linspace(-0.06, 0.06, 2401)
+    >>> lam = 0.0128
+    >>> r = 5e-6 * np.cos(2 * np.pi * x / lam)
+    >>> pos = np.array([0.0, lam / 2, lam / 8])
+    >>> runs = [np.array([0]), np.array([1]), np.array([2])]
+    >>> plan = plan_meshes(runs, Profile(x, r, None, pos), "auto", "flat", 4.29e-3)
+    >>> [(g.indices.tolist(), g.translated) for g in plan]
+    [([0, 1], True), ([2], False)]
+    """
+    if geometry != "flat" or symmetry not in ("auto", "quarter"):
+        return [MeshGroup(g) for g in groups]
+    plan: list[MeshGroup] = []
+    quarter: list[int] = []
+    slot = None
+    for g in groups:
+        one = profile._replace(positions=profile.positions[g])
+        if g.size == 1 and choose_symmetry("auto", one, semi_length) == "quarter":
+            if slot is None:
+                slot = len(plan)
+                plan.append(MeshGroup(g))  # placeholder, replaced below
+            quarter.append(int(g[0]))
+        else:
+            plan.append(MeshGroup(g))
+    if slot is not None:
+        plan[slot] = MeshGroup(np.array(quarter), translated=len(quarter) > 1)
+    return plan

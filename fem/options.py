@@ -19,8 +19,9 @@ from meshes.block import check_block_size
 
 __all__ = ["Options", "METHODS", "SYMMETRIES", "GEOMETRIES", "FAR_FIELDS", "MIN_RESOLUTION"]
 
-#: Contact methods: SNES variational inequality (reduced-space active set), penalty.
-METHODS = ("active-set", "penalty")
+#: Contact methods: the condensed face problem on one factorisation (:mod:`fem.condensed`),
+#: the SNES variational inequality (reduced-space active set), penalty + Newton.
+METHODS = ("condensed", "active-set", "penalty")
 #: Symmetry choices of the block (``"auto"``: the smallest the roughness allows).
 SYMMETRIES = ("auto", "quarter", "half", "full")
 #: Roughness in the contact gap on a flat-topped block, or meshed as the top face.
@@ -44,9 +45,11 @@ class Options:
 
     Attributes
     ----------
-    method : {"active-set", "penalty"}
-        SNES variational inequality (``vinewtonrsls``) or penalty + Newton
-        (:mod:`fem.contact`).
+    method : {"condensed", "active-set", "penalty"}
+        The elastic block factorised once and the contact solved on its face
+        (:mod:`fem.condensed`; the same discrete problem as ``"active-set"``), the SNES
+        variational inequality (``vinewtonrsls``, refactorising at every Newton step), or
+        penalty + Newton (:mod:`fem.contact`).
     resolution : float
         Elements per ``min(a, b, lambda_min / 2)`` on the contact face, >= 2 (the one
         mesh knob; :func:`meshes.block.block_layout`).
@@ -71,7 +74,8 @@ class Options:
     degree : int
         Lagrange degree of the displacement, 1 or 2.
     petsc_options : dict or None
-        Extra SNES/KSP options (PETSc option names without prefix).
+        Extra PETSc options (names without prefix): SNES/KSP ones for the SNES paths,
+        ``mat_mumps_*`` ones for the factorisation of the condensed path.
     far_field : {"boussinesq", "fixed"}
         Boussinesq displacements on the far faces (half-space), or fixed faces.
     comm : MPI communicator or None
@@ -106,7 +110,7 @@ class Options:
     ValueError: zone_margin must be >= 1, got 0.5
     """
 
-    method: str = "active-set"
+    method: str = "condensed"
     resolution: float = 6.0
     block_size: float = 20.0
     symmetry: str = "auto"

@@ -8,6 +8,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import sys
 import time
 from dataclasses import dataclass, field
@@ -18,7 +19,8 @@ from filters.scene import Scene
 
 from .build import model_for
 from .checks import Profile, Target, check_scene, profile_inputs, target
-from .grouping import group_positions
+from .costs import LEDGER
+from .grouping import MeshGroup, group_positions, plan_meshes
 from .options import Options
 from .predictor import SolvedPosition, first_touch, predict_approach
 
@@ -51,7 +53,8 @@ class SweepResult:
     dofs : int
         Largest number of degrees of freedom of the meshes used.
     meshes : int
-        Number of meshes built (groups of positions).
+        Number of meshes built (groups of positions; one factorisation each on the
+        condensed path).
     smooth : tuple of ContactResult or None
         The smooth-surface solves on the same meshes (``smooth_offset=True``).
     """
@@ -93,45 +96,59 @@ class _Run:
         self.wall = self.cpu = self.setup = 0.0
         self.dofs = 0
 
-    def group(self, idx: np.ndarray, model=None) -> None:
-        """Solve the positions ``idx`` on ``model`` (None: build one and close it after)."""
+    def group(self, group: MeshGroup, model=None) -> None:
+        """Solve the positions of ``group`` on ``model`` (None: build one, close it after)."""
         t0 = time.perf_counter()
         m = model
+        idx = group.indices
         if model is None:
             approach = self.goal.approach if self.goal.mode == "approach" else None
             sub = self.profile._replace(positions=self.profile.positions[idx])
-            m = model_for(self.scene, sub, self.opts, approach)
+            m = model_for(self.scene, sub, self.opts, approach, translated=group.translated)
         self.setup += time.perf_counter() - t0
         self.dofs = max(self.dofs, m.dofs)
+        # a translated group solves every member at the first one's position
+        at = float(self.profile.positions[idx[0]]) if group.translated else None
+        self._smooth_of_group = None
         try:
             rough: list[SolvedPosition] = []  # what the rough solves tell the next one
             smooth: list[SolvedPosition] = []  # the same for the smooth solves
             for i in idx:
-                self.position(m, int(i), rough, smooth)
+                self.position(m, int(i), rough, smooth, at)
         finally:
             if model is None:  # collective clean-up of the PETSc objects (every rank)
+                LEDGER.add(self.opts, m.statistics())
                 m.close()
 
-    def position(self, m, i: int, rough: list, smooth: list) -> None:
-        """Solve position ``i`` (and its smooth twin with ``smooth_offset``)."""
+    def position(self, m, i: int, rough: list, smooth: list, at: float | None) -> None:
+        """Solve position ``i`` (and its smooth twin with ``smooth_offset``); with ``at``
+        [m], on the roughness shifted so that x_c = ``at`` on the mesh is x_c on the rail."""
         scene, goal, rtol = self.scene, self.goal, self.opts.load_rtol
         xc = float(self.profile.positions[i])
         lift = first_touch(m.surface, xc, scene) if goal.mode == "load" else 0.0
+        solve_at = xc if at is None else at
+        if at is not None:
+            m.shift_surface(xc - at)
         hint = rough
+        solved = []
         if self.opts.smooth_offset:
-            m.use_roughness(False)
-            s_res = _solve_one(m, xc, goal, smooth, 0.0, scene, rtol)
-            m.use_roughness(True)
-            self.smooth[i] = s_res
-            smooth.append(SolvedPosition(xc, s_res.approach, 0.0, s_res.stiffness))
+            # on a translated mesh every member's smooth problem is the same: solve it once
+            s_res = self._smooth_of_group if at is not None else None
+            if s_res is None:
+                m.use_roughness(False)
+                s_res = _solve_one(m, solve_at, goal, smooth, 0.0, scene, rtol)
+                m.use_roughness(True)
+                solved.append(s_res)
+                self._smooth_of_group = s_res
+            self.smooth[i] = _moved(s_res, xc - solve_at)
+            smooth.append(SolvedPosition(solve_at, s_res.approach, 0.0, s_res.stiffness))
             hint = smooth[-1:]  # the rough solve starts from the smooth one, lifted
-        res = _solve_one(m, xc, goal, hint, lift, scene, rtol)
-        rough.append(SolvedPosition(xc, res.approach, lift, res.stiffness))
-        self.results[i] = res
-        for done in (res, self.smooth[i]):
-            if done is not None:
-                self.wall += done.solver.wall_time
-                self.cpu += done.solver.cpu_time
+        res = _solve_one(m, solve_at, goal, hint, lift, scene, rtol)
+        rough.append(SolvedPosition(solve_at, res.approach, lift, res.stiffness))
+        self.results[i] = _moved(res, xc - solve_at)
+        for done in [*solved, res]:
+            self.wall += done.solver.wall_time
+            self.cpu += done.solver.cpu_time
         self.bar.update()
         self.bar.set_postfix(F=f"{res.force:.4g}", delta=f"{res.approach:.4g}")
 
@@ -158,6 +175,16 @@ class _Run:
             dofs=self.dofs,
             meshes=meshes,
         )
+
+
+def _moved(res, shift: float):
+    """``res`` (solved at x_c on a translated mesh) reported at x_c + shift [m]."""
+    if shift == 0.0:
+        return res
+    patch = dataclasses.replace(
+        res.patch, centroid=res.patch.centroid + shift, line_x=res.patch.line_x + shift
+    )
+    return dataclasses.replace(res, position=res.position + shift, patch=patch)
 
 
 def _rank(model) -> int:
@@ -187,7 +214,11 @@ def sweep(
     Consecutive positions within ``group_span`` contact semi-lengths of the first of their
     group share one mesh (refined over the group only), its compiled forms and the
     previous solution as the starting guess; a lone position gets the smallest model its
-    symmetry allows (a quarter model on a crest or trough). At constant load the approach
+    symmetry allows (a quarter model on a crest or trough), and the lone positions that get
+    quarter models share ONE mesh, the roughness moved under the wheel instead of the wheel
+    over it (:func:`fem.grouping.plan_meshes`; their smooth-surface problem is then the
+    same, solved once). With the condensed method (the default) a mesh is factorised
+    once for all its positions (:mod:`fem.condensed`). At constant load the approach
     of each position is predicted from the previous ones of its group (the extrapolated
     elastic part minus the lift of the wheel on the local surface) and the load balance
     starts from the previous position's measured contact stiffness.
@@ -229,9 +260,10 @@ def sweep(
     profile = profile_inputs(scene, x, r, lateral, positions)
     pos = profile.positions
     if model is not None:
-        groups = [np.arange(pos.size)]
+        groups = [MeshGroup(np.arange(pos.size))]
     else:
-        groups = group_positions(pos, opts.group_span * scene.semi_length)
+        runs = group_positions(pos, opts.group_span * scene.semi_length)
+        groups = plan_meshes(runs, profile, opts.symmetry, opts.geometry, scene.semi_length)
     from tqdm import tqdm
 
     bar = tqdm(

@@ -411,8 +411,14 @@ def _mesh(gmsh, layout: BlockLayout, order: int) -> None:
     gmsh.option.setNumber("Mesh.MeshSizeMin", layout.h_contact)
     gmsh.option.setNumber("Mesh.MeshSizeMax", layout.h_max)
 
-    def size(dim, tag, x, y, z, lc):  # gmsh size callback
-        return float(layout.size(x, y, z))
+    (zx0, zx1), (zy0, zy1) = layout.zone_x, layout.zone_y
+    depth, h_c, rate, h_max = layout.zone_depth, layout.h_contact, layout.growth, layout.h_max
+
+    def size(dim, tag, x, y, z, lc):  # gmsh size callback: BlockLayout.size on floats
+        dx = max(zx0 - x, x - zx1, 0.0)  # (scalar math: numpy costs ~70 us a call)
+        dy = max(zy0 - y, y - zy1, 0.0)
+        dz = max(-z - depth, 0.0)
+        return min(h_c + rate * math.sqrt(dx * dx + dy * dy + dz * dz), h_max)
 
     gmsh.model.mesh.setSizeCallback(size)
     gmsh.model.mesh.generate(3)

@@ -114,7 +114,7 @@ def test_load_control():
 def test_forced_non_convergence_raises():
     """One Newton iteration is not enough: the solve shall raise ConvergenceError with reason."""
     with pytest.raises(ConvergenceError) as info:
-        fem.solve(SCENE, resolution=3, petsc_options={"snes_max_it": 1})
+        fem.solve(SCENE, resolution=3, method="active-set", petsc_options={"snes_max_it": 1})
     err = info.value
     assert err.reason is not None and err.iterations is not None and err.residual is not None
 
@@ -178,33 +178,29 @@ def test_uniform_offset_is_equivalent_roughness():
 def test_smooth_offset_cancels_the_discretisation_error():
     """With smooth_offset a uniform 5 um rise shall give q = 5 um within 1e-3 on a coarse
     mesh (the smooth solve on the same mesh cancels its 1e-3-of-delta0 error), and
-    positions further apart than group_span shall get meshes of their own."""
+    positions further apart than group_span shall get meshes of their own (half models:
+    as quarter models, positions even about themselves share one translated mesh)."""
     sc = Scene(load=50e3)
     x = np.linspace(-0.05, 0.05, 1001)
-    sw = fem.sweep(
-        sc,
-        x,
-        np.full_like(x, 5e-6),
-        positions=[0.0, 0.01],
-        resolution=3,
-        progress=False,
-        smooth_offset=True,
-    )
+    kw = {"positions": [0.0, 0.01], "resolution": 3, "progress": False, "smooth_offset": True}
+    sw = fem.sweep(sc, x, np.full_like(x, 5e-6), symmetry="half", **kw)
     assert sw.meshes == 2 and len(sw.smooth) == 2
+    assert_allclose(sc.approach - sw.approach, 5e-6, rtol=1e-3, err_msg="q of a uniform rise")
+    sw = fem.sweep(sc, x, np.full_like(x, 5e-6), **kw)
+    assert sw.meshes == 1 and sw.results[1].position == 0.01
     assert_allclose(sc.approach - sw.approach, 5e-6, rtol=1e-3, err_msg="q of a uniform rise")
     with pytest.raises(ValueError, match="load_rtol"):
         fem.sweep(sc, x, np.zeros_like(x), positions=[0.0], load_rtol=0.5, progress=False)
 
 
 def test_sweep_reuses_one_mesh_and_is_shift_invariant():
-    """On a smooth surface a sweep over three positions (one mesh, warm starts) shall give the
-    same approach at every position within 0.2 % and the Hertz approach within 1 %."""
+    """On a smooth surface a sweep over three positions on one half mesh (warm starts) shall
+    give the same approach at every position within 0.2 % and the Hertz approach within 1 %."""
     sc = Scene(load=50e3)
     x = np.linspace(-0.05, 0.05, 1001)
     pos = [-2e-3, 0.0, 3e-3]
-    sw = fem.sweep(
-        sc, x, np.zeros_like(x), positions=pos, resolution=3, progress=False, group_span=2.0
-    )
+    kw = {"resolution": 3, "progress": False, "group_span": 2.0, "symmetry": "half"}
+    sw = fem.sweep(sc, x, np.zeros_like(x), positions=pos, **kw)
     assert sw.meshes == 1 and all(r.dofs == sw.dofs for r in sw.results)
     assert_allclose(sw.approach, sw.approach[1], rtol=2e-3, err_msg="shift invariance")
     assert_allclose(sw.approach, sc.approach, rtol=1e-2, err_msg="Hertz approach")
@@ -214,8 +210,9 @@ def test_sweep_reuses_one_mesh_and_is_shift_invariant():
         atol=0.02 * sc.semi_length,
         err_msg="pressure centroid follows the wheel",
     )
-    # warm starts: later positions need no more Newton iterations than the first
-    assert sw.results[1].newton_iterations <= sw.results[0].newton_iterations + 1
+    # warm starts: later positions need no more iterations than the first
+    its = [r.solver.newton_iterations + r.solver.active_set_iterations for r in sw.results]
+    assert its[1] <= its[0] + 1
 
 
 @pytest.mark.mpi

@@ -13,9 +13,11 @@ from filters.models import options
 
 
 def test_defaults_are_the_documented_ones():
-    """Options() shall hold the defaults the FE calls have always used (fem docstrings)."""
+    """Options() shall hold the documented defaults: those of the FE calls before the
+    options record, except the method, now the condensed solver (tests/fem/test_condensed.py
+    shows it solves the active-set path's problem)."""
     expected = {
-        "method": "active-set",
+        "method": "condensed",
         "resolution": 6.0,
         "block_size": 20.0,
         "symmetry": "auto",

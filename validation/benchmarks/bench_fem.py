@@ -5,13 +5,17 @@ Each ``study_*`` function computes and returns its numbers (a list of dict rows)
 
     .venv/bin/python -m validation.benchmarks.bench_fem [study ...]
 
-Studies: hertz, load, mesh, block, penalty, cosine, dipped (default: all).
+Studies: hertz, load, mesh, block, penalty, cosine, dipped, condensed (condensed solver
+against the SNES VI baseline in the same run, with the ratios), hertz_warm, costs4,
+costs6, costs8 (condensed per-position costs; one per process for the peak memory)
+(default: all).
 Times are wall and CPU seconds of this process; the machine is shared, so CPU
 time is the better measure of cost.
 """
 
 from __future__ import annotations
 
+import functools
 import sys
 import time
 
@@ -248,6 +252,160 @@ def study_dipped(
     return rows
 
 
+def _cr10_point(f_nd: float = 1.04):
+    """Scene and profile of the Fig. 6 point at curvature ratio 10 (validation/cases.py)."""
+    from filters import analysis, roughness
+
+    sc = Scene(wheel_radius=0.46, approach=40e-6)
+    lam = 2 * sc.semi_length / f_nd
+    amp = roughness.amplitude_for_curvature_ratio(
+        wavelength=lam, curvature_ratio=10.0, wheel_radius=sc.wheel_radius
+    )
+    x, r = analysis.cosine_profile(sc, wavelength=lam, amplitude=amp)
+    return sc, lam, x, r
+
+
+#: The options of the Fig. 6 reference points (validation/cases.py).
+FIG6_OPTIONS = {"smooth_offset": True, "load_rtol": 1e-7, "progress": False}
+
+
+def study_condensed(resolution: float = 6.0, f_nd: float = 1.04) -> list[dict]:
+    """Condensed solver against the SNES VI baseline, measured in the same run.
+
+    One position of the Fig. 6 case at curvature ratio 10 (the crest at f_ND = 1.04, its
+    options: smooth offset, load_rtol 1e-7): the whole cost of the position (mesh, set-up,
+    smooth and rough solves) with each method on its own mesh, the same mesh for both; then
+    the condensed crest and trough in one sweep (one translated quarter mesh), whose second
+    position costs its rough solve only (the smooth solve is the crest's).
+    """
+    import fem
+
+    sc, lam, x, r = _cr10_point(f_nd)
+    rows, q = [], {}
+    for method in ("active-set", "condensed"):
+        sw, wall, cpu = _timed(
+            lambda m=method: fem.sweep(
+                sc, x, r, positions=[0.0], resolution=resolution, method=m, **FIG6_OPTIONS
+            )
+        )
+        q[method] = sc.approach - sw.approach[0]
+        res = [*sw.results, *sw.smooth]
+        st = fem.statistics(method=method, resolution=resolution, **FIG6_OPTIONS)
+        rows.append(
+            {
+                "case": f"CR 10 crest, f_ND {f_nd:g}",
+                "method": method,
+                "dofs": sw.dofs,
+                "q_nm": q[method] * 1e9,
+                "wall_s": wall,
+                "cpu_s": cpu,
+                "setup_s": sw.setup_time,
+                "solves_s": sw.wall_time,
+                "factorisations": st.get("factorisations", 0)
+                + sum(z.solver.factorisations for z in res),
+                "rhs_solves": st.get("rhs_solves", 0),
+            }
+        )
+    vi, co = rows
+    rows.append(
+        {
+            "case": "ratio (VI / condensed)",
+            "wall_s": vi["wall_s"] / co["wall_s"],
+            "cpu_s": vi["cpu_s"] / co["cpu_s"],
+            "q_nm": (q["condensed"] - q["active-set"]) * 1e9,
+        }
+    )
+    sw, wall, cpu = _timed(
+        lambda: fem.sweep(sc, x, r, positions=[0.0, lam / 2], resolution=resolution, **FIG6_OPTIONS)
+    )
+    second = sw.results[1].solver
+    rows.append(
+        {
+            "case": "condensed crest + trough, one mesh",
+            "method": "condensed",
+            "dofs": sw.dofs,
+            "q_nm": (sc.approach - sw.approach[1]) * 1e9,
+            "wall_s": wall,
+            "cpu_s": cpu,
+            "setup_s": sw.setup_time,
+            "solves_s": sw.wall_time,
+            "second_position_wall_s": second.wall_time,
+            "second_position_cpu_s": second.cpu_time,
+        }
+    )
+    return rows
+
+
+def study_hertz_warm(resolutions=(5.0, 6.0)) -> list[dict]:
+    """Smooth Hertz at delta = 40 um with the form cache warm (each solve run twice, the
+    second timed): force error and wall time, condensed and the SNES VI baseline."""
+    import fem
+
+    sc = Scene(approach=40e-6)
+    rows = []
+    for n in resolutions:
+        for method in ("active-set", "condensed"):
+            fem.solve(sc, resolution=n, method=method)  # warm the form cache
+            row, _ = _against_hertz(sc, resolution=n, method=method)
+            rows.append({"resolution": n, "method": method, **row})
+    return rows
+
+
+def study_costs(resolution: float = 6.0) -> list[dict]:
+    """Per-position cost of the condensed solver at one resolution (for sizing the reference
+    generation): a Fig. 6 point at CR 10 (crest and trough, one translated quarter mesh,
+    smooth offset) and a dipped-joint chunk at 50 kN (5 positions every a/4, one half mesh),
+    with the factorisation statistics and the peak resident memory of this process."""
+    import resource
+
+    import fem
+    from validation import cases
+
+    sc, lam, x, r = _cr10_point()
+    rows = []
+    fem.statistics(resolution=resolution, **FIG6_OPTIONS)  # forget earlier runs
+    sw, wall, cpu = _timed(
+        lambda: fem.sweep(sc, x, r, positions=[0.0, lam / 2], resolution=resolution, **FIG6_OPTIONS)
+    )
+    st = fem.statistics(resolution=resolution, **FIG6_OPTIONS)
+    rows.append(_cost_row("fig6 CR 10 f_ND 1.04 (crest + trough)", sw, wall, cpu, st))
+    dip = Scene(wheel_radius=0.46, load=50e3)
+    xd, rd, _ = cases.dipped_profile(dip)
+    pos = cases.dipped_fem_positions(dip)[:5]
+    opts = {"group_span": 1.0, "progress": False}
+    fem.statistics(resolution=resolution, **opts)
+    sw, wall, cpu = _timed(
+        lambda: fem.sweep(dip, xd, rd, positions=pos, resolution=resolution, **opts)
+    )
+    st = fem.statistics(resolution=resolution, **opts)
+    rows.append(_cost_row("dipped 50 kN, 5 positions", sw, wall, cpu, st))
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+    for row in rows:
+        row["resolution"] = resolution
+        row["peak_rss_mb"] = peak  # of the process so far: run one resolution per process
+    return rows
+
+
+def _cost_row(case: str, sw, wall: float, cpu: float, st: dict) -> dict:
+    n = sw.positions.size
+    return {
+        "case": case,
+        "positions": n,
+        "dofs": sw.dofs,
+        "zone_dofs": st.get("zone_dofs"),
+        "wall_s": wall,
+        "cpu_s": cpu,
+        "wall_per_position_s": wall / n,
+        "cpu_per_position_s": cpu / n,
+        "setup_s": sw.setup_time,
+        "factor_time_s": st.get("factor_time_s"),
+        "factor_nnz": st.get("factor_nnz"),
+        "factor_memory_mb": st.get("factor_memory_mb"),
+        "factorisations": st.get("factorisations"),
+        "rhs_solves": st.get("rhs_solves"),
+    }
+
+
 STUDIES = {
     "hertz": study_hertz,
     "load": study_load,
@@ -256,6 +414,11 @@ STUDIES = {
     "penalty": study_penalty,
     "cosine": study_cosine,
     "dipped": study_dipped,
+    "condensed": study_condensed,
+    "hertz_warm": study_hertz_warm,
+    "costs4": functools.partial(study_costs, 4.0),
+    "costs6": functools.partial(study_costs, 6.0),
+    "costs8": functools.partial(study_costs, 8.0),
 }
 
 
@@ -294,6 +457,14 @@ def main(names: list[str] | None = None) -> dict:
             f"\nhertz: wall {r['wall_s']:.2f} s = {r['ratio_to_10s']:.2f} x the 10 s target "
             f"(cpu {r['cpu_s']:.2f} s); force error {r['force_err'] * 100:.4f} %, "
             f"a error {r['a_err'] * 100:.4f} %"
+        )
+    if "condensed" in out:
+        ratio, two = out["condensed"][2], out["condensed"][3]
+        print(
+            f"\ncondensed vs SNES VI per position: {ratio['wall_s']:.2f}x wall, "
+            f"{ratio['cpu_s']:.2f}x cpu (target >= 5x); q difference {ratio['q_nm']:.2e} nm "
+            f"(target <= 1e-3 nm); second position on the same mesh "
+            f"{two['second_position_wall_s']:.3f} s wall (target <= 1 s)"
         )
     return out
 
