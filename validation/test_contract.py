@@ -153,22 +153,12 @@ def test_module_offers_the_interface_its_tags_promise(name):
     assert callable(getattr(mod, "time_domain_law", None)) == entry.time_domain
 
 
-def _fem_options_pending(name):
-    """The FE's Options record is the fem branch's work (issue 16): expected to fail here
-    until that branch is merged (strict, so the mark is noticed when it is)."""
-    mod = models.get_model(name)
-    return pytest.mark.xfail(
-        not hasattr(mod, "Options"), reason="no Options record in this module yet", strict=True
-    )
-
-
 @pytest.mark.parametrize("name", ALL)
-def test_options_record_is_exactly_the_keyword_options(name, request):
+def test_options_record_is_exactly_the_keyword_options(name):
     """Every model's Options shall be a frozen dataclass whose fields are the keyword
     options of both calls with the same defaults (positions, lateral and a progress
     switch aside); filters.models.options shall build it and refuse an unknown option
     naming the known ones."""
-    request.applymarker(_fem_options_pending(name))
     mod = models.get_model(name)
     assert isinstance(mod, models.ContactModel)
     assert dataclasses.is_dataclass(mod.Options) and mod.Options.__dataclass_params__.frozen
