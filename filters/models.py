@@ -34,8 +34,8 @@ remington     F = P0 + K q, negative as the window's (a linear filter)
 mattress      exactly 0 N
 dprs          exactly 0 N
 boussinesq    0 N (the conjugate gradient returns an empty contact)
-fem           about 1e-11 N (a far-field residue); :class:`~filters.errors.ContactLostError`
-              only where the measured force is <= 0
+fem           :class:`~filters.errors.ContactLostError` (the condensed solver's active set
+              is empty)
 ============  ==========================================================================
 
 ``validation/test_contract.py`` checks every registered model against this contract.

@@ -98,9 +98,9 @@ CONTRACT: dict[str, Contract] = {
     # Coarse FE (resolution 2): measured 3.5e-3 delta0 in q and 5.1e-3 in F on the smooth
     # rail (the stored coarse references are finer); bound 1 %. With two elements per a
     # a node entering contact steps the slope, so the lift is 5 % delta0 (its second-order
-    # term h/(4 delta0) = 1.25 %); measured slope 1.033, bound 5 %. Lost contact: the far
-    # field leaves a residue of 1.2e-11 N, below the ContactLostError threshold F <= 0.
-    "fem": Contract(1e-2, 1e-2, 5e-2, 1.0, 5e-2, "residue", {"resolution": 2.0, "progress": False}),
+    # term h/(4 delta0) = 1.25 %); measured slope 1.033, bound 5 %. Lost contact: the
+    # condensed solver (the default) finds an empty active set and raises ContactLostError.
+    "fem": Contract(1e-2, 1e-2, 5e-2, 1.0, 5e-2, "raises", {"resolution": 2.0, "progress": False}),
 }
 
 
