@@ -13,32 +13,92 @@ edge and together tile the axis. The variable is one of (README, Definitions):
     the dimensionless frequency f_ND = 2 a / lambda (seed, after Eq. 13), with a
     the nominal Hertz semi-length [m].
 
-Band levels of roughness are in dB re 1 um: ``L = 10 log10(ms / (1e-6 m)^2)``,
-with ``ms`` the band mean square [m^2].
+Every band is an interval of wavenumber kappa = 1 / lambda [1/m]. Band levels of
+roughness are in dB re 1 um: ``L = 10 log10(ms / (1e-6 m)^2)``, with ``ms`` the band
+mean square [m^2].
 
-How a band level of a profile is computed (:func:`band_levels`)
+How a band mean square is computed (:func:`band_mean_squares`, :data:`METHODS`)
+-----------------------------------------------------------------------------
+``method="tapered"`` (the default; for measured and any other non-periodic profile)
+    The N samples at spacing dx are first-differenced, ``d_j = r_{j+1} - r_j``
+    (M = N - 1 values; pre-whitening: the difference removes the mean and, with the
+    mean of d, the linear trend of r, and flattens the red roughness spectrum by
+    |D|^2 = (2 sin(pi kappa dx))^2). d is tapered by the periodic Hann window
+    ``w_j = (1 - cos(2 pi j / M)) / 2`` over the whole record (one segment, no
+    segment averaging) and transformed, ``X_k = sum_j w_j d_j exp(-2 pi i j k / M)``.
+    The mean square of r in bin k (wavenumber k / (M dx), width 1 / (M dx)) is
+
+        P_k = 2 |X_k|^2 / (M sum_j w_j^2) / (2 sin(pi k / M))^2,   0 < k < M/2
+
+    (half that at k = M/2): the one-sided Hann periodogram of d, i.e.
+    ``scipy.signal.periodogram(d, window="hann", detrend="constant") x df``,
+    re-coloured by 1/|D|^2. Each P_k is spread uniformly over its bin, and a
+    band's mean square is the integral of that density between the band's
+    wavenumber edges (bins cut by an edge count by the fraction inside).
+
+    Why: a measured profile is not periodic over its length, and a rectangular
+    window leaks its long-wavelength power into the short bands (sidelobes falling
+    only as 1/kappa^2 in power): 2-12 dB errors in the short bands of a 2 m rail
+    profile. The Hann sidelobes fall as 1/kappa^6 and the difference takes about
+    20 dB per decade off the spectrum's slope before tapering, so the leakage stays
+    far below the content even for spectra falling 40 dB per decade. Segment
+    averaging (Welch) was measured to add bias (the shorter segment's wider lobe
+    smooths across the band edges) without lowering the spread of band sums, and a
+    one-third-octave filter bank (order-3 Butterworth) lets long wavelengths through
+    its skirts (20 dB errors on a steep red spectrum), so neither is used. The
+    fractional edge bins remove the bias of counting a whole number of bins in
+    bands only a few bins wide.
+
+``method="periodic"`` (for records that hold whole periods: the reference cases)
+    The whole record of N samples is one period of length ``L = N dx``: mean
+    removed, no window (rectangular), so Parseval's theorem holds exactly. With
+    ``X = rfft(r - mean(r))`` the one-sided periodogram
+
+        P_k = 2 |X_k|^2 / N^2   (0 < k < N/2),     P_{N/2} = |X_{N/2}|^2 / N^2  (N even)
+
+    sums to the variance of the profile. Bin k has wavenumber k / L; a band's mean
+    square is the sum of P_k over the bins whose value in the banded variable lies
+    in ``[lower edge, upper edge)``. Exact for a periodic record (a cosine of
+    wavelength L / k puts all its A^2 / 2 in one bin), badly leaky otherwise.
+
+Bands a record resolves (both functions; other bands are NaN)
 -------------------------------------------------------------
-The whole profile of N samples at spacing dx is taken as one period of length
-``L = N dx``. Its mean is removed and no window is applied (rectangular window),
-so that Parseval's theorem holds exactly: with ``X = rfft(r - mean(r))`` the
-one-sided periodogram
+- ``"tapered"``: the band lies wholly below the record's Nyquist wavenumber
+  1 / (2 dx), and it is at least :data:`MIN_BINS_PER_BAND` bins wide
+  (``kappa_upper - kappa_lower >= 4 / (M dx)``: the Hann main lobe is 4 bins wide,
+  so a band narrower than that cannot be told from its neighbours; for wavelength
+  bands this is ``lambda_centre <= 0.0576 M dx``, e.g. the 100 mm band for a 2 m
+  record).
+- ``"periodic"``: the band holds at least one Fourier bin; the default bands are the
+  bands wholly inside [1 / (N dx), 1 / (2 dx)] that hold one.
 
-    P_k = 2 |X_k|^2 / N^2   (0 < k < N/2),     P_{N/2} = |X_{N/2}|^2 / N^2  (N even)
+Bands without content (:func:`filter_effect`)
+---------------------------------------------
+A band whose input band level is more than ``dynamic_range`` dB (default
+:data:`DYNAMIC_RANGE` = 40 dB) below the input's strongest band (over every band the
+record resolves) carries no content: its filter effect is NaN. So a cosine gives
+its filter effect in its own band only (and, when it lies within the taper's
+resolution 2 / (M dx) of a band edge, also in the neighbour, with the same value).
 
-sums to the variance of the profile. Bin k has wavenumber k / L [1/m], i.e.
-wavelength L / k. The mean square of a band is the sum of P_k over the bins whose
-value in the banded variable lies in ``[lower edge, upper edge)``; the band mean
-squares of contiguous bands therefore add up to the variance of the profile
-carried by the bins they cover. A cosine whose wavelength is L / k for an integer
-k puts all its mean square A^2 / 2 in one bin; other wavelengths leak into
-neighbouring bins (rectangular window), so choose the profile length to hold a
-whole number of the wavelengths that matter.
+Statistical spread (tapered method)
+-----------------------------------
+A band of n bins of a random profile has a spread between realisations of about
+``5.6 / sqrt(n)`` dB (measured on Gaussian random profiles: 2.4 dB for the 100 mm
+band of a 2 m record, 1.2 dB at 20 mm): a non-periodic record has only as many
+independent spectral values as it has bins. The filter effect, a ratio from the same
+bins, spreads much less where |H| is nearly constant across the band, and about as
+much where it varies steeply (up to 1 dB in the 10 mm band of the window filter on a
+2 m record). Average band mean squares over realisations or lengthen the record.
 
 References
 ----------
 IEC 61260-1:2014, Electroacoustics - Octave-band and fractional-octave-band
 filters, Part 1: Specifications (base-10 band centres and edges).
 EN ISO 3095:2013, Annex on roughness: one-third-octave roughness levels in dB re 1 um.
+Blackman, R. B., Tukey, J. W., The Measurement of Power Spectra, Dover (1958)
+(pre-whitening by differencing, Hann taper).
+Harris, F. J., On the use of windows for harmonic analysis with the discrete Fourier
+transform, Proc. IEEE 66 (1978) 51-83 (Hann sidelobes, -18 dB per octave).
 Seed paper, section 5.2 (filter effect of a profile from the Fourier transforms
 of the input and filtered profiles, converted into one-third-octave bands).
 """
@@ -55,9 +115,18 @@ from . import _validate as v
 __all__ = [
     "AXES",
     "REFERENCE_ROUGHNESS",
+    "METHODS",
+    "DEFAULT_METHOD",
+    "METHOD",
+    "MIN_BINS_PER_BAND",
+    "DYNAMIC_RANGE",
+    "NOMINAL_WAVELENGTHS_MM",
     "band_centres",
     "band_edges",
     "nominal_centres",
+    "wavelength_band_list",
+    "nominal_wavelength_labels",
+    "resolved_centres",
     "band_mean_squares",
     "band_levels",
     "filter_effect",
@@ -71,14 +140,55 @@ AXES: tuple[str, ...] = ("wavelength", "frequency", "f_nd")
 #: Reference of roughness levels, 1 um [m] (EN ISO 3095).
 REFERENCE_ROUGHNESS = 1e-6
 
+#: Band analysis methods and their one-line description (for CSV headers and the report).
+METHODS: dict[str, str] = {
+    "tapered": (
+        "first-differenced, Hann-tapered periodogram of the whole record, re-coloured by "
+        "1/(2 sin(pi kappa dx))^2, integrated over each band's wavenumbers (no segment "
+        "averaging); filter effect = ratio of q's and r's band powers from the same analysis"
+    ),
+    "periodic": (
+        "whole record as one period: mean removed, rectangular window, periodogram summed "
+        "over the Fourier bins in each band (exact for records holding whole periods)"
+    ),
+}
+
+#: The method used unless a caller asks otherwise (measured and other non-periodic profiles).
+DEFAULT_METHOD = "tapered"
+
+#: One-line description of the default method.
+METHOD: str = METHODS[DEFAULT_METHOD]
+
+#: Narrowest band the tapered method resolves, in bins of the record (1 / (M dx) each):
+#: the width of the Hann main lobe.
+MIN_BINS_PER_BAND = 4
+
+#: Default threshold [dB] below the input's strongest band under which a band is empty.
+DYNAMIC_RANGE = 40.0
+
+#: CNOSSOS-EU / EN ISO 3095 one-third-octave wavelength bands, nominal labels [mm],
+#: 2000 mm down to 0.8 mm (the labels of ``filters/data/roughness_spectra_third_octave.csv``).
+NOMINAL_WAVELENGTHS_MM: tuple[float, ...] = (
+    2000.0, 1600.0, 1250.0, 1000.0, 800.0, 630.0, 500.0, 400.0, 315.0, 250.0,
+    200.0, 160.0, 125.0, 100.0, 80.0, 63.0, 50.0, 40.0, 31.5, 25.0,
+    20.0, 16.0, 12.5, 10.0, 8.0, 6.3, 5.0, 4.0, 3.15, 2.5,
+    2.0, 1.6, 1.25, 1.0, 0.8,
+)  # fmt: skip
+
 #: Half a band in decades: edges are centre x 10^(+-1/20) (IEC 61260-1, base 10).
 _HALF_BAND = 1.0 / 20.0
+
+#: Relative width of a band, (upper - lower) / centre = 10^(1/20) - 10^(-1/20).
+_REL_WIDTH = 10.0**_HALF_BAND - 10.0**-_HALF_BAND
 
 #: IEC 61260-1 nominal mid-band values of one decade (the R10 preferred numbers).
 _NOMINAL = (1.0, 1.25, 1.6, 2.0, 2.5, 3.15, 4.0, 5.0, 6.3, 8.0)
 
 #: Relative tolerance used to decide that a value is an exact base-10 centre.
 _CENTRE_RTOL = 1e-9
+
+#: Band numbers n (centre 10^(n/10) mm) of the ends of NOMINAL_WAVELENGTHS_MM.
+_TABLE_N = (33, -1)
 
 
 def _band_index(c: np.ndarray) -> np.ndarray:
@@ -170,15 +280,91 @@ def nominal_centres(centres: ArrayLike) -> np.ndarray:
     [20.0, 25.0, 31.5, 40.0, 50.0]
     """
     c = _check_centres(centres)
+    n = _exact_band_numbers(c)
+    decade, step = np.divmod(n, 10)
+    return np.array(_NOMINAL)[step] * 10.0 ** decade.astype(float)
+
+
+def _exact_band_numbers(c: np.ndarray) -> np.ndarray:
+    """Band numbers n of ``c``, raising if a value is not an exact centre 10^(n/10)."""
     n = _band_index(c)
-    if not np.allclose(c, 10.0 ** (n / 10.0), rtol=_CENTRE_RTOL, atol=0.0):
-        i = int(np.flatnonzero(~np.isclose(c, 10.0 ** (n / 10.0), rtol=_CENTRE_RTOL))[0])
+    exact = np.isclose(c, 10.0 ** (n / 10.0), rtol=_CENTRE_RTOL, atol=0.0)
+    if not np.all(exact):
+        i = int(np.flatnonzero(~exact)[0])
         raise ValueError(
             f"centres[{i}] = {c[i]!r} is not an exact base-10 centre 10^(n/10); "
             "use band_centres(lo, hi)"
         )
-    decade, step = np.divmod(n, 10)
-    return np.array(_NOMINAL)[step] * 10.0 ** decade.astype(float)
+    return n
+
+
+def wavelength_band_list() -> tuple[np.ndarray, tuple[str, ...]]:
+    """The CNOSSOS-EU / EN ISO 3095 wavelength bands, 2000 mm down to 0.8 mm.
+
+    Returns
+    -------
+    centres : ndarray
+        Exact base-10 centres [m], ``10^(n/10)`` mm for n = 33 down to -1 (descending,
+        as the tables list them).
+    labels : tuple of str
+        Their nominal labels in mm (``"2000"``, ``"1600"``, ..., ``"31.5"``, ...,
+        ``"0.8"``), :data:`NOMINAL_WAVELENGTHS_MM` as text.
+
+    References
+    ----------
+    EN ISO 3095:2013 (roughness spectrum bands); Commission Directive (EU) 2015/996
+    (CNOSSOS-EU) railway roughness tables; IEC 61260-1:2014 (nominal values).
+
+    Examples
+    --------
+    >>> c, labels = wavelength_band_list()
+    >>> len(c), labels[0], labels[18], labels[-1], round(float(c[18]) * 1e3, 4)
+    (35, '2000', '31.5', '0.8', 31.6228)
+    """
+    n = np.arange(_TABLE_N[0], _TABLE_N[1] - 1, -1)
+    centres = 10.0 ** (n / 10.0) * 1e-3
+    return centres, tuple(f"{w:g}" for w in NOMINAL_WAVELENGTHS_MM)
+
+
+def nominal_wavelength_labels(centres: ArrayLike) -> list[str]:
+    """Nominal CNOSSOS-EU / EN ISO 3095 labels [mm] of computed wavelength band centres.
+
+    Parameters
+    ----------
+    centres : array_like
+        Exact base-10 wavelength centres [m] (``10^(n/10)`` mm, relative tolerance
+        1e-9, e.g. from :func:`band_centres` or :func:`band_levels`), each between
+        0.8 mm and 2000 mm (the table's bands), in any order.
+
+    Returns
+    -------
+    list of str
+        The label of each centre in mm, as in :func:`wavelength_band_list`
+        (e.g. 0.0316228 m -> ``"31.5"``, 0.0125893 m -> ``"12.5"``).
+
+    Raises
+    ------
+    ValueError
+        A centre is not an exact base-10 centre, or lies outside 0.8 ... 2000 mm.
+
+    Examples
+    --------
+    >>> nominal_wavelength_labels(band_centres(0.01, 0.04))
+    ['10', '12.5', '16', '20', '25', '31.5', '40']
+    """
+    c = v.finite_array("centres", np.atleast_1d(np.asarray(centres, dtype=float)))
+    if np.any(c <= 0):
+        i = int(np.flatnonzero(c <= 0)[0])
+        raise ValueError(f"centres must be > 0 [m]; centres[{i}] = {c[i]!r}")
+    n = _exact_band_numbers(c * 1e3)
+    outside = (n > _TABLE_N[0]) | (n < _TABLE_N[1])
+    if np.any(outside):
+        i = int(np.flatnonzero(outside)[0])
+        raise ValueError(
+            f"centres[{i}] = {c[i]!r} m is outside the CNOSSOS-EU / EN ISO 3095 band list "
+            "(0.8 mm ... 2000 mm)"
+        )
+    return [f"{NOMINAL_WAVELENGTHS_MM[_TABLE_N[0] - k]:g}" for k in n]
 
 
 def _check_centres(centres) -> np.ndarray:
@@ -198,6 +384,22 @@ def _check_centres(centres) -> np.ndarray:
     return c
 
 
+def _check_method(method) -> str:
+    if not isinstance(method, str):
+        raise TypeError(
+            f"method must be a str, one of {tuple(METHODS)}, got {type(method).__name__}"
+        )
+    if method not in METHODS:
+        raise ValueError(f"method must be one of {tuple(METHODS)}, got {method!r}")
+    return method
+
+
+def _check_dynamic_range(dynamic_range) -> float | None:
+    if dynamic_range is None:
+        return None
+    return v.positive("dynamic_range", dynamic_range)
+
+
 def _axis_values(
     axis: str, wavenumber: np.ndarray, speed: float | None, semi_length: float | None
 ) -> np.ndarray:
@@ -208,6 +410,17 @@ def _axis_values(
     if axis == "frequency":
         return speed * wavenumber
     return 2.0 * semi_length * wavenumber
+
+
+def _wavenumber_edges(
+    axis: str, centres: np.ndarray, speed: float | None, semi_length: float | None
+) -> tuple[np.ndarray, np.ndarray]:
+    """Lower and upper wavenumber [1/m] of each band centred at ``centres`` in ``axis``."""
+    lower, upper = band_edges(centres)
+    if axis == "wavelength":
+        return 1.0 / upper, 1.0 / lower
+    scale = speed if axis == "frequency" else 2.0 * semi_length
+    return lower / scale, upper / scale
 
 
 def _check_axis(axis, speed, semi_length) -> tuple[str, float | None, float | None]:
@@ -228,6 +441,9 @@ def _check_axis(axis, speed, semi_length) -> tuple[str, float | None, float | No
     elif semi_length is not None:
         raise ValueError(f"semi_length is only used with axis='f_nd', got axis={axis!r}")
     return axis, speed, semi_length
+
+
+# --- periodic method: the whole record as one period, rectangular window ------------------
 
 
 def _periodogram(r: np.ndarray, dx: float) -> tuple[np.ndarray, np.ndarray]:
@@ -254,7 +470,7 @@ def _band_slices(values: np.ndarray, centres: np.ndarray) -> list[np.ndarray]:
     ]
 
 
-def _default_centres(
+def _periodic_default_centres(
     axis: str, n: int, dx: float, speed: float | None, semi_length: float | None
 ) -> np.ndarray:
     """Bands wholly inside the resolved wavenumber range that hold at least one bin."""
@@ -273,9 +489,190 @@ def _default_centres(
     return c[keep]
 
 
+class _Periodic:
+    """Periodic-method spectrum of one record (see the module notes)."""
+
+    def __init__(self, r: np.ndarray, dx: float, axis: str, speed, semi_length):
+        self.n, self.dx = r.size, dx
+        self.axis, self.speed, self.semi_length = axis, speed, semi_length
+        kappa, self.p = _periodogram(r, dx)
+        self.values = _axis_values(axis, kappa, speed, semi_length)
+
+    def default_centres(self) -> np.ndarray:
+        return _periodic_default_centres(self.axis, self.n, self.dx, self.speed, self.semi_length)
+
+    def mean_squares(self, centres: np.ndarray) -> np.ndarray:
+        """Band mean squares [m^2]; NaN for a band that holds no Fourier bin."""
+        return np.array(
+            [self.p[s].sum() if s.size else np.nan for s in _band_slices(self.values, centres)]
+        )
+
+    def describe(self) -> str:
+        k_lo, k_hi = _resolved_range(self.n, self.dx)
+        ends = np.sort(
+            _axis_values(self.axis, np.array([k_lo, k_hi]), self.speed, self.semi_length)
+        )
+        return (
+            f"length {self.n * self.dx:.4g} m, dx = {self.dx:.4g} m: Fourier bins from "
+            f"{ends[0]:.4g} to {ends[1]:.4g} ({self.axis})"
+        )
+
+
+# --- tapered method: first difference, Hann taper over the record, re-coloured -----------
+
+
+class _Tapered:
+    """Tapered-method spectrum of one record (see the module notes).
+
+    ``p[k - 1]`` is the mean square of bin k = 1 .. M // 2, spread uniformly over the
+    wavenumbers [(k - 1/2) dk, (k + 1/2) dk], dk = 1 / (M dx); a band collects the part of
+    each bin inside its edges (bins cut by an edge count by the fraction inside).
+    """
+
+    def __init__(self, r: np.ndarray, dx: float, axis: str, speed, semi_length):
+        self.n, self.dx = r.size, dx
+        self.axis, self.speed, self.semi_length = axis, speed, semi_length
+        d = np.diff(r)
+        m = d.size
+        self.m = m
+        d = d - d.mean()  # the linear trend of r
+        w = 0.5 - 0.5 * np.cos(2.0 * np.pi * np.arange(m) / m)  # periodic Hann
+        spec = np.fft.rfft(w * d)
+        k = np.arange(spec.size)
+        p = 2.0 * np.abs(spec) ** 2 / (m * np.sum(w**2))
+        if m % 2 == 0:
+            p[-1] *= 0.5
+        gain = (2.0 * np.sin(np.pi * k[1:] / m)) ** 2  # |D|^2 of the difference
+        self.p = p[1:] / gain  # bins k = 1 .. M // 2
+        self.dk = 1.0 / (m * dx)
+        self.nyquist = 0.5 / dx
+
+    def resolved(self, k_lo: np.ndarray, k_hi: np.ndarray) -> np.ndarray:
+        below_nyquist = k_hi <= self.nyquist * (1.0 + 1e-9)
+        wide = (k_hi - k_lo) >= MIN_BINS_PER_BAND * self.dk * (1.0 - 1e-9)
+        return below_nyquist & wide
+
+    def default_centres(self) -> np.ndarray:
+        # wavenumber centres from MIN_BINS_PER_BAND bins wide up to the Nyquist edge
+        kc_lo = MIN_BINS_PER_BAND * self.dk / _REL_WIDTH
+        kc_hi = self.nyquist * 10.0**-_HALF_BAND
+        if kc_hi < kc_lo:
+            return np.empty(0)
+        ends = _axis_values(self.axis, np.array([kc_lo, kc_hi]), self.speed, self.semi_length)
+        n = np.arange(
+            math.floor(10.0 * math.log10(ends.min())) - 1,
+            math.ceil(10.0 * math.log10(ends.max())) + 2,
+        )
+        c = 10.0 ** (n / 10.0)
+        return c[self.resolved(*_wavenumber_edges(self.axis, c, self.speed, self.semi_length))]
+
+    def mean_squares(self, centres: np.ndarray) -> np.ndarray:
+        """Band mean squares [m^2]; NaN for a band the record does not resolve."""
+        k_lo, k_hi = _wavenumber_edges(self.axis, centres, self.speed, self.semi_length)
+        ms = np.array([self._band(a, b) for a, b in zip(k_lo, k_hi, strict=True)])
+        return np.where(self.resolved(k_lo, k_hi), ms, np.nan)
+
+    def _band(self, k_lo: float, k_hi: float) -> float:
+        """Mean square between wavenumbers k_lo and k_hi, bin k covering (k -+ 1/2) dk.
+
+        Summed band by band (not as differences of a cumulative sum, whose round-off
+        would cap the dynamic range near 1e-14 of the total).
+        """
+        u_lo, u_hi = k_lo / self.dk, k_hi / self.dk
+        first = max(1, math.floor(u_lo + 0.5))
+        last = min(self.p.size, math.ceil(u_hi - 0.5))
+        if last < first:
+            return 0.0
+        k = np.arange(first, last + 1)
+        weight = np.clip(np.minimum(k + 0.5, u_hi) - np.maximum(k - 0.5, u_lo), 0.0, 1.0)
+        return float(np.dot(weight, self.p[first - 1 : last]))
+
+    def describe(self) -> str:
+        kc_lo = MIN_BINS_PER_BAND * self.dk / _REL_WIDTH
+        ends = np.sort(
+            _axis_values(self.axis, np.array([kc_lo, self.nyquist]), self.speed, self.semi_length)
+        )
+        return (
+            f"length {self.m * self.dx:.4g} m, dx = {self.dx:.4g} m: bands at least "
+            f"{MIN_BINS_PER_BAND} bins wide and below the Nyquist wavenumber, {ends[0]:.4g} to "
+            f"{ends[1]:.4g} ({self.axis})"
+        )
+
+
+_ANALYSES = {"tapered": _Tapered, "periodic": _Periodic}
+
+
 def _level(ms: np.ndarray) -> np.ndarray:
-    with np.errstate(divide="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore"):
         return 10.0 * np.log10(ms / REFERENCE_ROUGHNESS**2)
+
+
+def _empty_bands(ana, ms: np.ndarray, dynamic_range: float | None) -> np.ndarray:
+    """Mask of bands more than ``dynamic_range`` dB below the record's strongest band."""
+    if dynamic_range is None:
+        return np.zeros(ms.shape, dtype=bool)
+    c_all = ana.default_centres()
+    ms_all = ana.mean_squares(c_all) if c_all.size else np.empty(0)
+    peak = np.nanmax(np.concatenate((ms_all, ms, [0.0])))
+    with np.errstate(invalid="ignore"):
+        return ~(ms >= peak * 10.0 ** (-dynamic_range / 10.0)) | (peak == 0.0)
+
+
+def _centres_for(ana, centres) -> np.ndarray:
+    if centres is not None:
+        return _check_centres(centres)
+    c = ana.default_centres()
+    if c.size == 0:
+        raise ValueError(
+            f"the profile ({ana.describe()}) resolves no complete one-third-octave band: "
+            "use a longer profile"
+        )
+    return c
+
+
+def resolved_centres(
+    x: ArrayLike,
+    *,
+    axis: str = "wavelength",
+    speed: float | None = None,
+    semi_length: float | None = None,
+    method: str = DEFAULT_METHOD,
+) -> np.ndarray:
+    """The base-10 bands a record sampled on ``x`` resolves (module notes).
+
+    These are the default centres of :func:`band_levels` for any profile on ``x``, so a
+    caller that analyses several records of different lengths or spacings can band them
+    all on the bands of the shortest or coarsest one.
+
+    Parameters
+    ----------
+    x : array_like
+        Uniform ascending grid [m], at least 4 samples.
+    axis, speed, semi_length, method
+        As in :func:`band_levels`.
+
+    Returns
+    -------
+    ndarray
+        Band centres in the chosen variable, ascending (possibly empty): tapered, every
+        band at least :data:`MIN_BINS_PER_BAND` bins of 1 / ((N - 1) dx) wide and wholly
+        below the Nyquist wavenumber 1 / (2 dx); periodic, every band wholly between
+        1 / (N dx) and 1 / (2 dx) that holds a Fourier bin.
+
+    Examples
+    --------
+    A 2 m record at 0.1 mm resolves the wavelength bands from 0.25 mm to 100 mm:
+
+    >>> c = resolved_centres(np.arange(20001) * 1e-4)
+    >>> round(float(c[0]) * 1e3, 3), round(float(c[-1]) * 1e3, 3), c.size
+    (0.251, 100.0, 27)
+    """
+    x, dx = v.uniform_grid("x", x)
+    if x.size < 4:
+        raise ValueError(f"x needs at least 4 samples for a band analysis, got {x.size}")
+    axis, speed, semi_length = _check_axis(axis, speed, semi_length)
+    method = _check_method(method)
+    return _ANALYSES[method](np.zeros(x.size), dx, axis, speed, semi_length).default_centres()
 
 
 def band_mean_squares(
@@ -286,6 +683,8 @@ def band_mean_squares(
     speed: float | None = None,
     semi_length: float | None = None,
     centres: ArrayLike | None = None,
+    method: str = DEFAULT_METHOD,
+    dynamic_range: float | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Band mean squares [m^2] of a profile; see :func:`band_levels` for the parameters.
 
@@ -294,44 +693,36 @@ def band_mean_squares(
     centres : ndarray
         Band centres in the chosen variable, ascending.
     mean_square : ndarray
-        Mean square of the profile in each band [m^2].
+        Mean square of the profile in each band [m^2]; NaN in a band the record does
+        not resolve or, with ``dynamic_range``, that has no content (module notes).
 
     Examples
     --------
+    A cosine of 10 whole periods, periodic method: all of A^2 / 2 in its band.
+
     >>> x = np.arange(1000) * 1e-3                 # 1 m at 1 mm
-    >>> r = 1e-5 * np.cos(2 * np.pi * x / 0.1)     # 10 cycles of 100 mm
-    >>> c, ms = band_mean_squares(x, r, centres=[0.1])
+    >>> r = 1e-5 * np.cos(2 * np.pi * x / 0.1)
+    >>> c, ms = band_mean_squares(x, r, centres=[0.1], method="periodic")
     >>> round(float(ms[0]) / (1e-5**2 / 2), 12)
+    1.0
+
+    The tapered method on a cosine of a non-whole number of periods (31.25 of 64 mm):
+
+    >>> x = np.arange(20000) * 1e-4
+    >>> c, ms = band_mean_squares(x, 1e-5 * np.cos(2 * np.pi * x / 0.064), centres=[0.0631])
+    >>> round(float(ms[0]) / (1e-5**2 / 2), 2)
     1.0
     """
     x, r, dx = v.profile(x, r)
     axis, speed, semi_length = _check_axis(axis, speed, semi_length)
-    n = x.size
-    if n < 4:
-        raise ValueError(f"x needs at least 4 samples for a band analysis, got {n}")
-    kappa, p = _periodogram(r, dx)
-    vals = _axis_values(axis, kappa, speed, semi_length)
-    if centres is None:
-        c = _default_centres(axis, n, dx, speed, semi_length)
-        if c.size == 0:
-            raise ValueError(
-                f"the profile (length {n * dx:.4g} m, dx = {dx:.4g} m) resolves no complete "
-                "one-third-octave band: use a longer profile"
-            )
-    else:
-        c = _check_centres(centres)
-    slices = _band_slices(vals, c)
-    empty = [i for i, s in enumerate(slices) if s.size == 0]
-    if empty:
-        i = empty[0]
-        k_lo, k_hi = _resolved_range(n, dx)
-        ends = np.sort(_axis_values(axis, np.array([k_lo, k_hi]), speed, semi_length))
-        raise ValueError(
-            f"band centred at {c[i]:.6g} ({axis}) holds no Fourier bin of the profile "
-            f"(length {n * dx:.4g} m, dx = {dx:.4g} m resolve {axis} from {ends[0]:.4g} to "
-            f"{ends[1]:.4g}): drop it, or lengthen / refine the profile"
-        )
-    ms = np.array([p[s].sum() for s in slices])
+    method = _check_method(method)
+    dynamic_range = _check_dynamic_range(dynamic_range)
+    if x.size < 4:
+        raise ValueError(f"x needs at least 4 samples for a band analysis, got {x.size}")
+    ana = _ANALYSES[method](r, dx, axis, speed, semi_length)
+    c = _centres_for(ana, centres)
+    ms = ana.mean_squares(c)
+    ms[_empty_bands(ana, ms, dynamic_range)] = np.nan
     return c, ms
 
 
@@ -343,12 +734,16 @@ def band_levels(
     speed: float | None = None,
     semi_length: float | None = None,
     centres: ArrayLike | None = None,
+    method: str = DEFAULT_METHOD,
+    dynamic_range: float | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """One-third-octave band levels of a roughness profile [dB re 1 um].
 
-    The profile is Fourier transformed over its whole length (mean removed, no
-    window; see the module notes), and the one-sided periodogram is summed over
-    the bins in each band.
+    ``L = 10 log10(ms / (1 um)^2)`` with ``ms`` the band mean square of
+    :func:`band_mean_squares`, by the tapered method (first difference, Hann taper
+    over the whole record, re-coloured; :data:`METHOD`) or, for records holding whole
+    periods, the periodic method (rectangular window, exact Parseval); see the module
+    notes for both and for the statistical spread of one record.
 
     Parameters
     ----------
@@ -365,27 +760,34 @@ def band_levels(
         Nominal Hertz semi-length a [m] > 0; required for, and only for, ``axis="f_nd"``.
     centres : array_like or None
         Band centres in the chosen variable, ascending, at least one band apart
-        (normally :func:`band_centres`); each band must hold at least one Fourier
-        bin. None chooses every base-10 band wholly inside the wavenumbers the
-        profile resolves (from 1 / (N dx) to the Nyquist wavenumber 1 / (2 dx))
-        that holds at least one bin.
+        (normally :func:`band_centres`). None chooses every base-10 band the record
+        resolves (module notes: tapered, at least 4 bins wide and below the Nyquist
+        wavenumber; periodic, wholly between 1 / (N dx) and 1 / (2 dx) with a bin).
+    method : {"tapered", "periodic"}
+        Spectral estimate (:data:`METHODS`); ``"periodic"`` only for records that hold
+        whole periods of their content (periodic realisations, cosines of L / k).
+    dynamic_range : float or None
+        If given (> 0 [dB]), bands more than this far below the strongest band the
+        record resolves are NaN (no content). None (default) keeps every band.
 
     Returns
     -------
     centres : ndarray
         Band centres in the chosen variable, ascending.
     level : ndarray
-        Band level [dB re 1 um] (``-inf`` for a band with no energy).
+        Band level [dB re 1 um]: NaN in a band the record does not resolve (or below
+        ``dynamic_range``), ``-inf`` for a resolved band with no energy at all.
 
     Raises
     ------
     ValueError
-        Bad grid or profile, unknown axis, missing or extra ``speed``/``semi_length``,
-        a band with no Fourier bin.
+        Bad grid or profile, unknown axis or method, missing or extra
+        ``speed``/``semi_length``, no resolvable band (default centres).
 
     References
     ----------
-    IEC 61260-1:2014 (bands); EN ISO 3095:2013 (dB re 1 um); seed paper, section 5.2.
+    IEC 61260-1:2014 (bands); EN ISO 3095:2013 (dB re 1 um); seed paper, section 5.2;
+    Blackman and Tukey (1958) (pre-whitening, Hann taper).
 
     Examples
     --------
@@ -394,12 +796,24 @@ def band_levels(
     >>> import math
     >>> x = np.arange(1000) * 1e-3
     >>> r = 10e-6 * np.cos(2 * np.pi * x / 0.1)
-    >>> c, level = band_levels(x, r, centres=[0.1])
+    >>> c, level = band_levels(x, r, centres=[0.1], method="periodic")
     >>> round(float(level[0]), 3), round(20 * math.log10(10 / math.sqrt(2)), 3)
     (16.99, 16.99)
+
+    A 1 m record does not resolve the 100 mm band with the tapered method (2.3 bins):
+
+    >>> band_levels(x, r, centres=[0.1])[1].tolist()
+    [nan]
     """
     c, ms = band_mean_squares(
-        x, r, axis=axis, speed=speed, semi_length=semi_length, centres=centres
+        x,
+        r,
+        axis=axis,
+        speed=speed,
+        semi_length=semi_length,
+        centres=centres,
+        method=method,
+        dynamic_range=dynamic_range,
     )
     return c, _level(ms)
 
@@ -436,12 +850,24 @@ def filter_effect(
     speed: float | None = None,
     semi_length: float | None = None,
     centres: ArrayLike | None = None,
+    method: str = DEFAULT_METHOD,
+    dynamic_range: float | None = DYNAMIC_RANGE,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Filter effect L_q - L_r [dB] of a model output q against its input r, in bands.
 
-    Both band spectra are computed over the same span and the same Fourier bins
-    (README, Definitions: "Filter effect": the band level of q minus the band level of r,
-    from their Fourier transforms over the whole profile).
+    ``10 log10(ms_q / ms_r)`` per band, both band mean squares from the same analysis
+    (README, Definitions: "Filter effect": the band level of q minus the band level
+    of r): the same span, the same Fourier bins and, with the default tapered method
+    (:data:`METHOD`), the same pre-whitening and Hann taper, so that the bias common to
+    both spectra cancels in the ratio; what remains is the taper's smoothing of |H|^2
+    over +-2 bins. For a linear filter of transfer H on a random profile the expected
+    result is the band average of |H|^2 weighted by the input's spectrum (module notes
+    for the spread of one record).
+
+    Crest and trough values of a cosine do not come from bands: they are the model's q
+    with the wheel on a crest and on a trough (:func:`filters.analysis.cosine_response`),
+    and :func:`cosine_filter_effect` turns them into H. Here a cosine gives its |H| in
+    its own band only: the other bands are empty (``dynamic_range``).
 
     Parameters
     ----------
@@ -455,24 +881,33 @@ def filter_effect(
     positions : array_like or None
         Wheel-centre positions of ``q`` [m]: a uniform ascending sub-grid of
         ``x`` (samples of ``x``, a constant number m >= 1 of samples apart), at
-        least 4 of them. The input is then taken over the same span: the
-        ``m len(q)`` samples of ``r`` starting at ``positions[0]`` (period
-        ``len(q) m dx``, the period of q's transform), so both transforms share their
-        bins up to q's Nyquist wavenumber.
-    axis, speed, semi_length, centres
-        As in :func:`band_levels`; the default centres are the bands the span of
-        ``q`` resolves.
+        least 4 of them. The input is taken over the same span: tapered, the samples
+        of ``r`` from ``positions[0]`` to ``positions[-1]``; periodic, the ``m len(q)``
+        samples of ``r`` from ``positions[0]`` (period ``len(q) m dx``, the period of
+        q's transform). Both transforms then share their bins up to q's Nyquist
+        wavenumber.
+    axis, speed, semi_length, centres, method
+        As in :func:`band_levels`; the default centres are the bands q's record
+        resolves (module notes). Use ``method="periodic"`` only when r and q hold whole
+        periods over the span (periodic realisations with positions covering a period).
+    dynamic_range : float or None, default 40
+        Bands in which r's level is more than this many dB (> 0) below r's strongest
+        band (over every band r's record resolves) have no content: NaN. None keeps
+        every band (e.g. spectra spanning more than 40 dB, such as the CNOSSOS-EU rail
+        spectrum over 2000 ... 0.8 mm).
 
     Returns
     -------
     centres : ndarray
         Band centres in the chosen variable, ascending.
     effect : ndarray
-        L_q - L_r [dB] per band (``nan`` where the input has no energy in a band).
+        L_q - L_r [dB] per band: NaN in a band not resolved by q's record, without
+        content in r, or where r has no energy; ``-inf`` where q has none.
 
     References
     ----------
-    Seed paper, section 5.2 and Fig. 8; README, Definitions: "Filter effect".
+    Seed paper, section 5.2 and Fig. 8; README, Definitions: "Filter effect";
+    Blackman and Tukey (1958); Harris (1978).
 
     Examples
     --------
@@ -480,20 +915,38 @@ def filter_effect(
 
     >>> x = np.arange(2000) * 1e-3
     >>> r = 1e-5 * np.cos(2 * np.pi * x / 0.05) + 2e-5 * np.cos(2 * np.pi * x / 0.2)
-    >>> c, d = filter_effect(x, r, 0.5 * r, centres=[0.05, 0.2])
+    >>> c, d = filter_effect(x, r, 0.5 * r, centres=[0.05, 0.2], method="periodic")
     >>> np.round(d, 2).tolist()
     [-6.02, -6.02]
+
+    The window filter on a cosine of 12.6 mm over a non-periodic 1 m record gives
+    20 log10|sinc(2a/lambda)| in the 12.6 mm band, and nothing elsewhere:
+
+    >>> from filters import Scene, window
+    >>> s = Scene(load=50e3)
+    >>> xs = np.arange(10000) * 1e-4
+    >>> rs = 1e-6 * np.cos(2 * np.pi * xs / 0.0126)
+    >>> keep = (xs > 0.01) & (xs < 0.99)
+    >>> q = window.equivalent_roughness(s, xs, rs, positions=xs[keep])
+    >>> c, d = filter_effect(xs[keep], rs[keep], q)
+    >>> exact = 20 * np.log10(abs(np.sinc(2 * s.semi_length / 0.0126)))
+    >>> int(np.sum(np.isfinite(d))), bool(abs(d[np.isfinite(d)][0] - exact) < 0.01)
+    (1, True)
     """
     x, r, dx = v.profile(x, r)
     q = v.finite_array("q", q)
+    axis, speed, semi_length = _check_axis(axis, speed, semi_length)
+    method = _check_method(method)
+    dynamic_range = _check_dynamic_range(dynamic_range)
     if positions is None:
         if q.size != x.size:
             raise ValueError(
                 f"q must have the length of x ({x.size}) when positions is None, got {q.size}; "
                 "pass positions=... for q at a sub-grid of wheel-centre positions"
             )
-        r_span, x_span = r, x
-        q_grid = x
+        if x.size < 4:
+            raise ValueError(f"x needs at least 4 samples for a band analysis, got {x.size}")
+        r_span, m = r, 1
     else:
         p = v.finite_array("positions", positions)
         if p.size != q.size:
@@ -501,20 +954,26 @@ def filter_effect(
                 f"q and positions must have the same length, got {q.size} and {p.size}"
             )
         i0, m, nq = _sub_grid(x, dx, p)
-        if i0 + m * nq > x.size:
-            raise ValueError(
-                f"the input r does not extend over the span of q: q at {nq} positions "
-                f"{m} samples apart from x[{i0}] needs samples up to x[{i0 + m * nq - 1}], "
-                f"but x has {x.size}; drop the last position(s)"
-            )
-        r_span = r[i0 : i0 + m * nq]
-        x_span = x[i0 : i0 + m * nq]
-        q_grid = x[i0 : i0 + m * nq : m]
+        if method == "periodic":
+            if i0 + m * nq > x.size:
+                raise ValueError(
+                    f"the input r does not extend over the period of q: q at {nq} positions "
+                    f"{m} samples apart from x[{i0}] needs samples up to "
+                    f"x[{i0 + m * nq - 1}], but x has {x.size}; drop the last position(s)"
+                )
+            r_span = r[i0 : i0 + m * nq]
+        else:
+            r_span = r[i0 : i0 + m * (nq - 1) + 1]
+    ana = _ANALYSES[method]
     kw = dict(axis=axis, speed=speed, semi_length=semi_length)
-    c, ms_q = band_mean_squares(q_grid, q, centres=centres, **kw)
-    _, ms_r = band_mean_squares(x_span, r_span, centres=c, **kw)
+    ana_q = ana(q, m * dx, **kw)
+    ana_r = ana(r_span, dx, **kw)
+    c = _centres_for(ana_q, centres)
+    ms_q = ana_q.mean_squares(c)
+    ms_r = ana_r.mean_squares(c)
     with np.errstate(divide="ignore", invalid="ignore"):
         effect = np.where(ms_r > 0, _level(ms_q) - _level(ms_r), np.nan)
+    effect[_empty_bands(ana_r, ms_r, dynamic_range)] = np.nan
     return c, effect
 
 
