@@ -36,18 +36,23 @@ How a band mean square is computed (:func:`band_mean_squares`, :data:`METHODS`)
     band's mean square is the integral of that density between the band's
     wavenumber edges (bins cut by an edge count by the fraction inside).
 
-    Why: a measured profile is not periodic over its length, and a rectangular
-    window leaks its long-wavelength power into the short bands (sidelobes falling
-    only as 1/kappa^2 in power): 2-12 dB errors in the short bands of a 2 m rail
-    profile. The Hann sidelobes fall as 1/kappa^6 and the difference takes about
-    20 dB per decade off the spectrum's slope before tapering, so the leakage stays
-    far below the content even for spectra falling 40 dB per decade. Segment
-    averaging (Welch) was measured to add bias (the shorter segment's wider lobe
-    smooths across the band edges) without lowering the spread of band sums, and a
-    one-third-octave filter bank (order-3 Butterworth) lets long wavelengths through
-    its skirts (20 dB errors on a steep red spectrum), so neither is used. The
-    fractional edge bins remove the bias of counting a whole number of bins in
-    bands only a few bins wide.
+    Why (measured on random non-periodic 2 m profiles at dx = 0.1 mm through the window
+    and Remington filters, 100 mm ... 0.5 mm bands, tests/filters/test_bands.py): a
+    measured profile is not periodic over its length, and a rectangular window leaks
+    its long-wavelength power into the short bands (sidelobes falling only as
+    1/kappa^2 in power): 2-15 dB errors below 12 mm on a CNOSSOS-EU rail profile,
+    up to 54 dB on steeper spectra. The Hann sidelobes fall as 1/kappa^6 and the
+    difference takes 20 dB per decade off the spectrum's slope before tapering, so
+    the leakage stays far below the content even for spectra falling 40 dB per decade
+    (without the difference: 6 dB errors at -54 dB on such a spectrum). Welch segment
+    averaging (4096 samples) cannot resolve the long bands and leaks on steep spectra
+    (up to 18 dB); shorter per-band segments were measured to add bias (their wider
+    lobe smooths across band edges and notches of |H|); a one-third-octave filter
+    bank (order-3 Butterworth, IEC 61260-1 edges) lets long wavelengths through its
+    skirts (26-33 dB errors on the steep spectrum, 0.5 dB on moderate ones); the
+    tapered method's mean error stays within 0.15 dB in every case. The fractional
+    edge bins remove the bias of counting a whole number of bins in bands only a few
+    bins wide (up to 0.9 dB).
 
 ``method="periodic"`` (for records that hold whole periods: the reference cases)
     The whole record of N samples is one period of length ``L = N dx``: mean
@@ -384,14 +389,17 @@ def _check_centres(centres) -> np.ndarray:
     return c
 
 
+def _choice(name: str, value, choices: tuple[str, ...]) -> str:
+    """Return ``value`` after checking it is one of the strings ``choices``."""
+    if not isinstance(value, str):
+        raise TypeError(f"{name} must be a str, one of {choices}, got {type(value).__name__}")
+    if value not in choices:
+        raise ValueError(f"{name} must be one of {choices}, got {value!r}")
+    return value
+
+
 def _check_method(method) -> str:
-    if not isinstance(method, str):
-        raise TypeError(
-            f"method must be a str, one of {tuple(METHODS)}, got {type(method).__name__}"
-        )
-    if method not in METHODS:
-        raise ValueError(f"method must be one of {tuple(METHODS)}, got {method!r}")
-    return method
+    return _choice("method", method, tuple(METHODS))
 
 
 def _check_dynamic_range(dynamic_range) -> float | None:
@@ -424,10 +432,7 @@ def _wavenumber_edges(
 
 
 def _check_axis(axis, speed, semi_length) -> tuple[str, float | None, float | None]:
-    if not isinstance(axis, str):
-        raise TypeError(f"axis must be a str, one of {AXES}, got {type(axis).__name__}")
-    if axis not in AXES:
-        raise ValueError(f"axis must be one of {AXES}, got {axis!r}")
+    axis = _choice("axis", axis, AXES)
     if axis == "frequency":
         if speed is None:
             raise ValueError("axis='frequency' needs speed [m/s] > 0 (f = speed / wavelength)")
