@@ -214,7 +214,8 @@ def random_lines(
     >>> from filters.bands import band_levels
     >>> x = np.arange(4000) * 0.5e-3
     >>> r = random_lines(x, [-5e-3, 0.0, 5e-3], spectrum=([0.05], [10.0]), alpha=0.5, seed=1)
-    >>> [round(float(band_levels(x, r[:, j], centres=[0.05])[1][0]), 9) for j in range(3)]
+    >>> lv = [band_levels(x, r[:, j], centres=[0.05], method="periodic")[1][0] for j in range(3)]
+    >>> [round(float(v), 9) for v in lv]
     [10.0, 10.0, 10.0]
     """
     x, dx, lat, alpha = _check_common(x, lateral, alpha, coherence_model)

@@ -378,7 +378,7 @@ def random_from_spectrum(
 
     >>> x = np.arange(20000) * 1e-4                      # 2 m at 0.1 mm
     >>> r = random_from_spectrum(x, spectrum="iso3095_2013_limit", seed=1)
-    >>> c, level = bands.band_levels(x, r, centres=[0.1])
+    >>> c, level = bands.band_levels(x, r, centres=[0.1], method="periodic")
     >>> round(float(level[0]), 6)
     4.9
     """

@@ -198,7 +198,16 @@ def dipped_levels(cols, scene: Scene) -> tuple[np.ndarray, np.ndarray]:
     band level of q minus that of r over the whole profile (README, Definitions)."""
     x, r, q = cols["x_c_m"], cols["r_m"], cols["q_m"]
     centres = bands.band_centres(0.1, 4.0)
-    return bands.filter_effect(x, r, q, axis="f_nd", semi_length=scene.semi_length, centres=centres)
+    return bands.filter_effect(
+        x,
+        r,
+        q,
+        axis="f_nd",
+        semi_length=scene.semi_length,
+        centres=centres,
+        method="periodic",
+        dynamic_range=None,
+    )
 
 
 def fig8_comparison(

@@ -260,7 +260,15 @@ def compute(
             q = _equivalent_roughness(name, scene, xe, re, y, pos, kw)
             timings[name] += time.perf_counter() - t0
             _, eff = bands.filter_effect(
-                xe, re[:, centre], q, positions=pos, axis="frequency", speed=speed, centres=centres
+                xe,
+                re[:, centre],
+                q,
+                positions=pos,
+                axis="frequency",
+                speed=speed,
+                centres=centres,
+                method="periodic",
+                dynamic_range=None,
             )
             effect[name][i] = eff
             if progress:
@@ -386,7 +394,15 @@ def compute_fem_bands(
         q = _equivalent_roughness(model, scene, xe, re, y, pos, kw)
         timings[name] = time.perf_counter() - t0
         _, eff = bands.filter_effect(
-            xe, re[:, centre], q, positions=pos, axis="frequency", speed=speed, centres=centres
+            xe,
+            re[:, centre],
+            q,
+            positions=pos,
+            axis="frequency",
+            speed=speed,
+            centres=centres,
+            method="periodic",
+            dynamic_range=None,
         )
         effect[name] = eff[None, :]
         if progress:

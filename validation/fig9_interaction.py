@@ -123,6 +123,8 @@ def compute_case(
         axis="frequency",
         speed=c.speed,
         centres=sa.frequency,
+        method="periodic",
+        dynamic_range=None,
     )
     return {
         "frequency": sa.frequency,

@@ -616,7 +616,7 @@ def band_spectra(result: InteractionResult, *, centres=None, start: float = 0.0)
     if centres is None:
         centres = _default_band_centres(tt[-1] - tt[0] + 1 / result.sample_rate, result.sample_rate)
     xs = result.speed * tt
-    kw = dict(axis="frequency", speed=result.speed, centres=centres)
+    kw = dict(axis="frequency", speed=result.speed, centres=centres, method="periodic")
     c, lf = _bands.band_levels(xs, result.contact_force[sel] * 1e-6, **kw)
     _, lr = _bands.band_levels(xs, result.rail_displacement[sel], **kw)
     _, lw = _bands.band_levels(xs, result.wheel_displacement[sel], **kw)

@@ -46,8 +46,10 @@ def test_levels_and_filter_effects_against_analytic(cosine_lines):
     )
     i = int(np.argmin(abs(res.wavelength - 0.05)))
     ms = np.mean(amps**2) / 2
-    assert_allclose(res.input_level[i], 10 * math.log10(ms / 1e-12), atol=1e-9)
-    assert_allclose(res.centre_level[i], 10 * math.log10(2.0**2 / 2), atol=1e-9)
+    # tapered band analysis of a cosine in a band 4.4 bins wide: +0.013 dB (re-colouring
+    # of the taper's main lobe, 3 (0.6 bin / 19 bins)^2)
+    assert_allclose(res.input_level[i], 10 * math.log10(ms / 1e-12), atol=0.02)
+    assert_allclose(res.centre_level[i], 10 * math.log10(2.0**2 / 2), atol=0.02)
     g = 20 * math.log10(abs(np.sinc(2 * SCENE.semi_length / 0.05)))
     assert_allclose(res.filter_effect["window"][i], g, atol=1e-2)
     # DPRS, linear regime (amplitudes << delta0): the amplitude interpolated across y is

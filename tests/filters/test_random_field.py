@@ -25,7 +25,7 @@ def test_every_line_has_the_target_band_levels():
     keep = np.array([np.any((wl >= c * 10**-0.05) & (wl < c * 10**0.05)) for c in lam])
     assert keep.sum() >= 30  # 0.8 mm .. 2 m less the few long bands with no bin
     for j in range(y.size):
-        _, got = bands.band_levels(X, r[:, j], centres=lam[keep])
+        _, got = bands.band_levels(X, r[:, j], centres=lam[keep], method="periodic")
         assert_allclose(got, level[keep], atol=1e-6, err_msg=f"line {j}")
 
 
@@ -39,7 +39,7 @@ def test_band_levels_without_rescaling_are_close_in_well_resolved_bands():
     bins = 0.23 * X.size * 0.25e-3 / lam  # ~ bins per band: (10^0.05 - 10^-0.05) L / lambda
     keep = (bins >= 40) & (lam >= 1e-3)
     for j in range(3):
-        _, got = bands.band_levels(X, r[:, j], centres=lam[keep])
+        _, got = bands.band_levels(X, r[:, j], centres=lam[keep], method="periodic")
         assert_allclose(got, level[keep], atol=1.5, err_msg=f"line {j}")
 
 

@@ -186,7 +186,9 @@ def test_apply_band_levels_follow_transfer():
     r = roughness.random_from_spectrum(x, spectrum="wheel_cast_iron_block", seed=3)
     q = remington.apply(SCENE, x, r, extension="periodic")
     a = SCENE.semi_length
-    c, effect = bands.filter_effect(x, r, q, axis="f_nd", semi_length=a)
+    c, effect = bands.filter_effect(
+        x, r, q, axis="f_nd", semi_length=a, method="periodic", dynamic_range=None
+    )
     n = x.size
     k = np.arange(1, n // 2 + 1)
     p = np.abs(np.fft.rfft(r)[1:]) ** 2

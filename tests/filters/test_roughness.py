@@ -150,7 +150,7 @@ def test_random_reproduces_target_bands(name, n, dx):
     band the profile resolves (where the target is defined)."""
     x = np.arange(n) * dx
     r = roughness.random_from_spectrum(x, spectrum=name, seed=7)
-    c, level = bands.band_levels(x, r)
+    c, level = bands.band_levels(x, r, method="periodic")
     lam, target = roughness.load_spectrum(name)
     inside = (c >= lam[0] * 0.999) & (c <= lam[-1] * 1.001)
     assert inside.sum() >= 10
@@ -176,9 +176,9 @@ def test_random_from_pair():
     lam = np.array([0.01, 0.0158489319, 0.0251188643])
     level = np.array([0.0, 6.0, -3.0])
     r = roughness.random_from_spectrum(x, spectrum=(lam, level), seed=0)
-    c, lv = bands.band_levels(x, r, centres=lam)
+    c, lv = bands.band_levels(x, r, centres=lam, method="periodic")
     assert_allclose(lv, level, rtol=0, atol=1e-9)
-    _, ms = bands.band_mean_squares(x, r, centres=lam)
+    _, ms = bands.band_mean_squares(x, r, centres=lam, method="periodic")
     assert_allclose(ms.sum(), np.var(r), rtol=1e-12, atol=0)
 
 

@@ -27,7 +27,7 @@ def test_block_braked_spectrum():
     bands it resolves (exact to 1e-6 dB: the random phases leave band energies exact)."""
     c = case_profile("block_braked", duration=0.1)
     centres = bands.band_centres(0.01, 0.2)[::6]
-    _, lev = bands.band_levels(c.x, c.r, centres=centres)
+    _, lev = bands.band_levels(c.x, c.r, centres=centres, method="periodic")
     ref = [_level("wheel_cast_iron_block", w) for w in centres]
     assert_allclose(lev, ref, rtol=0, atol=1e-6)
     assert c.speed == pytest.approx(100 / 3.6) and c.load == 25e3
@@ -38,7 +38,7 @@ def test_corrugation_peak_level():
     spectrum: the band level is the power sum within 0.1 dB (the cross term of the cosine
     with the random bins of its band is below 0.05 dB)."""
     c = case_profile("corrugated", duration=0.5)
-    _, lev = bands.band_levels(c.x, c.r, centres=[CORRUGATION_WAVELENGTH])
+    _, lev = bands.band_levels(c.x, c.r, centres=[CORRUGATION_WAVELENGTH], method="periodic")
     bg = _level("cnossos_rail_average_network", CORRUGATION_WAVELENGTH)
     ref = 10 * math.log10(10 ** (CORRUGATION_LEVEL / 10) + 10 ** (bg / 10))
     assert_allclose(lev[0], ref, rtol=0, atol=0.1)
