@@ -27,11 +27,16 @@ Model options per accuracy level are in :data:`LEVELS` (every registered model o
 :mod:`filters.models`; the ones without a resolution knob have the single level
 "default"), and :func:`stored_level` names the level a model's stored output is compared
 at; the reference files are ``validation/reference/<case>__<model>__<level>.{csv,json}``
-(:mod:`validation.store`).
+(:mod:`validation.store`). Which of them are kept is declared here: every case at every
+level of every model of :data:`LEVELS` except the combinations :data:`NOT_STORED` lists
+with its reason (:data:`STORED`, :func:`stored`); :mod:`validation.manifest` checks the
+stored files against that list.
 """
 
 from __future__ import annotations
 
+import contextlib
+import dataclasses
 import inspect
 import math
 import sys
@@ -54,6 +59,11 @@ __all__ = [
     "LEVELS",
     "RUN_OPTIONS",
     "UNCONVERGED_BANDS",
+    "NOT_STORED",
+    "STORED",
+    "stored",
+    "not_stored_reason",
+    "code_modules",
     "generate",
     "file_stem",
     "load",
@@ -98,8 +108,20 @@ def stored_level(model: str) -> str:
 
 
 def accepts(model: str, option: str) -> bool:
-    """True when the calls of ``model`` take the keyword ``option``."""
-    return option in inspect.signature(get_model(model).equivalent_roughness).parameters
+    """True when the calls of ``model`` take the keyword ``option``: a field of the
+    model's typed options record ``Options`` (:func:`filters.models.options`), or a named
+    keyword of its ``equivalent_roughness`` (a ``**options`` catch-all does not count).
+
+    >>> accepts("boussinesq", "resolution"), accepts("window", "comm")
+    (True, False)
+    """
+    mod = get_model(model)
+    record = getattr(mod, "Options", None)
+    if dataclasses.is_dataclass(record) and option in {f.name for f in dataclasses.fields(record)}:
+        return True
+    named = (inspect.Parameter.POSITIONAL_OR_KEYWORD, inspect.Parameter.KEYWORD_ONLY)
+    params = inspect.signature(mod.equivalent_roughness).parameters
+    return option in params and params[option].kind in named
 
 
 def run_options(model: str, options: Mapping | None = None, **run) -> dict:
@@ -437,9 +459,116 @@ def _build() -> dict[str, Case]:
 CASES: dict[str, Case] = _build()
 
 
+#: Why a combination of case, model and level is not stored: a model name (no case at
+#: any level), or (case, model, level). Every other combination of :data:`CASES` and
+#: :data:`LEVELS` is stored (:data:`STORED`).
+NOT_STORED: dict[str | tuple[str, str, str], str] = {
+    "dprs": (
+        "the 3-D DPRS is compared on 3-D roughness (the Fig. 2 analogue, "
+        "validation/fig2_random.py); these cases have one roughness line, on which it "
+        "reduces to a line model with h^(3/2) springs (filters/dprs.py)"
+    ),
+    ("fig5_load_amplitude", "fem", "coarse"): (
+        "the fine level is checked against the finer one (resolution 8), which "
+        "validation/test_reference.py takes before the coarse one"
+    ),
+    **{
+        (case, "fem", "finer"): (
+            "resolution 8 costs 4-10 min per position on this machine; the fine level is "
+            "checked against the coarse one"
+        )
+        for case in ("fig6_cr1", "fig6_cr0p3", *(f"dipped_{p / 1e3:g}kN" for p in DIPPED_LOADS))
+    },
+}
+
+
+def not_stored_reason(case: str, model: str, level: str) -> str | None:
+    """Why ``<case>__<model>__<level>`` is not stored (:data:`NOT_STORED`), or None when
+    it is declared stored.
+
+    >>> not_stored_reason("fig6_cr10", "fem", "fine") is None
+    True
+    >>> not_stored_reason("fig6_cr10", "dprs", "default").startswith("the 3-D DPRS")
+    True
+    """
+    return NOT_STORED.get(model, NOT_STORED.get((case, model, level)))
+
+
+#: Every stored reference file as (case, model, level): each case at each level of each
+#: model of :data:`LEVELS`, except :data:`NOT_STORED` (the manifest,
+#: :mod:`validation.manifest`).
+STORED: tuple[tuple[str, str, str], ...] = tuple(
+    (case, model, level)
+    for case in CASES
+    for model in LEVELS
+    for level in LEVELS[model]
+    if not_stored_reason(case, model, level) is None
+)
+
+
+def stored(case: str, model: str, level: str) -> bool:
+    """True when ``<case>__<model>__<level>`` is declared stored (:data:`STORED`)."""
+    return (case, model, level) in STORED
+
+
 def schema(case: str) -> tuple[str, ...]:
     """The stored columns of ``case`` (its outputs, then the per-point wall time)."""
     return (*CASES[case].columns, "wall_time_s")
+
+
+def code_modules(model: str) -> tuple[str, str]:
+    """The modules whose code a generation with ``model`` runs: the model's module
+    (registry) and this one. Their static import closure
+    (:func:`validation.store.import_closure`) is the code version a checkpoint and a
+    stored file record (:func:`generate`)."""
+    return (info(model).module, __name__)
+
+
+def _plan(case: str, model: str, level: str) -> tuple[Case, dict, tuple[str, ...], str, dict]:
+    """(case, stored options, keys, file stem, stored parameters) of a generation."""
+    if case not in CASES:
+        raise ValueError(f"unknown case {case!r}; choose from {sorted(CASES)}")
+    info(model)  # ValueError naming the registered models
+    levels = LEVELS.get(model, {"default": {}})  # a model registered after this import
+    if level not in levels:
+        raise ValueError(f"unknown level {level!r} for {model}; choose from {sorted(levels)}")
+    c = CASES[case]
+    options = {**c.model_options.get(model, {}), **levels[level]}
+    params = {"case": c.parameters, "model": model, "level": level, "options": options}
+    return c, options, c.keys_for(model, level), file_stem(case, model, level), params
+
+
+def _on_root(comm, task):
+    """``task()`` on rank 0, its result on every rank; an exception on rank 0 is raised
+    on every rank (the others get a :class:`validation.parallel.PointError` naming it)."""
+    from .parallel import PointError
+
+    result, error = None, None
+    if comm.rank == 0:
+        try:
+            result = task()
+        except Exception as exc:
+            error = exc
+    failed = comm.bcast(None if error is None else f"{type(error).__name__}: {error}", root=0)
+    if error is not None:
+        raise error
+    if failed is not None:
+        raise PointError(f"rank 0: {failed}")
+    return comm.bcast(result, root=0)
+
+
+def _columns(c: Case, keys: tuple[str, ...], cp: store.Checkpoint) -> dict[str, np.ndarray]:
+    """The stored table of ``keys`` from the checkpoint rows, in key order; a row's wall
+    time is shared among the values of a vector point."""
+    cols: dict[str, list] = {name: [] for name in schema(c.name)}
+    for key in keys:
+        row = cp[key]
+        vec = isinstance(row[c.columns[0]], list)
+        for name in c.columns:
+            cols[name] += row[name] if vec else [row[name]]
+        n = len(row[c.columns[0]]) if vec else 1
+        cols["wall_time_s"] += [row["wall_time_s"] / n] * n
+    return {k: np.asarray(v, dtype=float) for k, v in cols.items()}
 
 
 def generate(
@@ -449,6 +578,9 @@ def generate(
     *,
     directory: Path = store.REFERENCE_DIR,
     progress: bool = True,
+    comm=None,
+    ranks_per_point: int = 1,
+    restart: bool = False,
 ) -> Path:
     """Compute ``case`` with ``model`` at accuracy ``level`` and store it atomically.
 
@@ -456,69 +588,182 @@ def generate(
     where it stopped (:class:`validation.store.Checkpoint`); the final files are written
     only when every point is done.
 
+    The checkpoint and the stored sidecar record the code version: the static import
+    closure of the model's module and of this module (:func:`code_modules`,
+    :func:`validation.store.code_version`; every repository module their import
+    statements reach, e.g. for the finite elements ``fem/``, ``meshes/``, the
+    ``filters`` modules they use and ``validation/cases.py``/``store.py``, but not
+    ``reports/`` nor another model). A resume after a change of any of those files is
+    refused with a :class:`validation.store.CheckpointError` naming the changed files,
+    unless ``restart``; edits elsewhere leave the checkpoint usable.
+
+    Under MPI (``comm``, e.g. ``MPI.COMM_WORLD`` of ``mpiexec -n N``, every rank calling
+    with the same arguments) the points are shared among N / ``ranks_per_point`` groups
+    of ranks (:mod:`validation.parallel`): each group takes its next point from a shared
+    counter; a model that takes the option ``comm`` (:func:`accepts`) solves it on the
+    group's communicator, any other on the group's first rank. Every group appends to
+    the one checkpoint; rank 0 writes the files once all points are done, and every rank
+    returns the same path. The stored numbers are those of a serial run (each point is
+    computed alone, from its key, and read back from the checkpoint), except that a
+    model solving on a group of several ranks partitions its problem differently. The
+    sidecar's statistics add ``parallel`` (ranks, ranks per point, points computed per
+    group) and, for a model that offers ``statistics(**options)`` (its cost ledger), that
+    record (a list of one per group when there are several groups).
+
+    Parameters
+    ----------
+    case, model, level : str
+        What to compute (:data:`CASES`, a registered model, a level of :data:`LEVELS`).
+        Into the reference folder only a combination declared stored
+        (:func:`stored`) is generated.
+    directory : Path
+        Output folder (default ``validation/reference``); checkpoints in its ``.partial``.
+    progress : bool
+        Progress bar on stderr (rank 0).
+    comm : mpi4py communicator or None
+        The ranks sharing the points (None: this process alone).
+    ranks_per_point : int
+        Ranks per group, >= 1, dividing the number of ranks.
+    restart : bool
+        Set aside a checkpoint made by other code and start afresh.
+
     Returns
     -------
     Path
         The CSV written.
+
+    Raises
+    ------
+    ValueError
+        On an unknown case, model or level, an undeclared combination in the reference
+        folder, or a ``ranks_per_point`` that does not divide the ranks.
+    validation.store.CheckpointError
+        On a checkpoint made by other code (without ``restart``), a checkpoint row that
+        fails its checksum, or another generation of the same file running.
     """
-    if case not in CASES:
-        raise ValueError(f"unknown case {case!r}; choose from {sorted(CASES)}")
-    info(model)  # ValueError naming the registered models
-    levels = LEVELS.get(model, {"default": {}})  # a model registered after this import
-    if level not in levels:
-        raise ValueError(f"unknown level {level!r} for {model}; choose from {sorted(levels)}")
-    c = CASES[case]
-    stored_options = {**c.model_options.get(model, {}), **levels[level]}
-    options = run_options(model, stored_options)
-    keys = c.keys_for(model, level)
-    stem = file_stem(case, model, level)
-    params = {"case": c.parameters, "model": model, "level": level, "options": stored_options}
-    cp = store.Checkpoint(stem, store.fingerprint(params), directory=Path(directory) / ".partial")
     from tqdm import tqdm
 
+    from . import parallel
+
+    c, stored_options, keys, stem, params = _plan(case, model, level)
+    directory = Path(directory)
+    why = not_stored_reason(case, model, level)
+    if why is not None and directory.resolve() == store.REFERENCE_DIR.resolve():
+        raise ValueError(
+            f"{stem} is not declared stored (validation/cases.py, NOT_STORED: {why}); "
+            "generate it into another directory, or declare it stored first"
+        )
+    world = parallel.SerialComm() if comm is None else comm
+    group, _, n_groups = parallel.split(world, ranks_per_point)
+    options = run_options(model, stored_options)
+    computes = group.rank == 0
+    if comm is not None and accepts(model, "comm"):
+        options = run_options(model, stored_options, comm=group)
+        computes = True
+    code = store.code_version(code_modules(model))
+    partial = directory / ".partial"
+    fp = store.fingerprint(params)
+    counter = parallel.WorkCounter(partial / f"{stem}.{fp[:12]}.counter")
     t_all = time.perf_counter()
-    todo = [k for k in keys if k not in cp]
-    with tqdm(
-        total=len(keys),
-        initial=len(keys) - len(todo),
-        desc=stem,
-        file=sys.stderr,
-        disable=not progress,
-    ) as bar:
-        for key in todo:
-            t0 = time.perf_counter()
-            row = c.compute(model, options, key)
-            row["wall_time_s"] = time.perf_counter() - t0
-            cp.record(key, row)
-            bar.update()
-    cols: dict[str, list] = {name: [] for name in schema(case)}
-    for key in keys:
-        row = cp[key]
-        vec = isinstance(row[c.columns[0]], list)
-        for name in c.columns:
-            cols[name] += row[name] if vec else [row[name]]
-        n = len(row[c.columns[0]]) if vec else 1
-        cols["wall_time_s"] += [row["wall_time_s"] / n] * n
-    point_times = [cp[k]["wall_time_s"] for k in keys]
-    stats = {
-        "points": len(keys),
-        "point_wall_time_s_total": float(np.sum(point_times)),
-        "resumed_points": len(keys) - len(todo),
-    }
-    mod = get_model(model)
-    if hasattr(mod, "statistics"):
-        stats["model"] = mod.statistics(**options)
-    path = store.write(
-        stem,
-        {k: np.asarray(v, dtype=float) for k, v in cols.items()},
-        description=c.description,
-        parameters=params,
-        statistics=stats,
-        wall_time_s=time.perf_counter() - t_all,
-        directory=directory,
-    )
-    cp.discard()
-    return path
+    with contextlib.ExitStack() as held:
+
+        def open_checkpoint():
+            held.enter_context(store.Checkpoint(stem, fp, partial, load=False).lock())
+            cp = store.Checkpoint(stem, fp, partial, code=code, restart=restart)
+            cp.create()
+            counter.reset()
+            todo = [k for k in keys if k not in cp]
+            return todo, None if cp.superseded is None else str(cp.superseded)
+
+        todo, superseded = _on_root(world, open_checkpoint)
+        if superseded is not None and world.rank == 0:
+            print(
+                f"{stem}: checkpoint made by other code set aside as {superseded}; starting afresh",
+                file=sys.stderr,
+            )
+        cp = store.Checkpoint(stem, fp, partial, code=code, load=False)
+        done, failure = 0, None
+        with tqdm(
+            total=len(todo),
+            desc=stem if n_groups == 1 else f"{stem} (group 1 of {n_groups})",
+            file=sys.stderr,
+            disable=not progress or world.rank != 0,
+        ) as bar:
+            while True:
+                claim = None
+                if group.rank == 0:
+                    try:
+                        claim = counter.claim()
+                    except Exception as exc:  # the group stops, the others finish
+                        claim, failure = -1, ("(work counter)", exc)
+                i = group.bcast(claim, root=0)
+                if not 0 <= i < len(todo):
+                    break
+                try:
+                    if computes:
+                        t0 = time.perf_counter()
+                        row = c.compute(model, options, todo[i])
+                        row["wall_time_s"] = time.perf_counter() - t0
+                        if group.rank == 0:
+                            cp.record(todo[i], row)
+                except Exception as exc:
+                    failure = (todo[i], exc)
+                if not all(group.allgather(failure is None)):
+                    break
+                done += 1
+                bar.update()
+        failures = world.allgather(
+            None if failure is None else f"key {failure[0]!r}: {failure[1]!r}"
+        )
+        if failure is not None:
+            raise failure[1]
+        bad = [(r, f) for r, f in enumerate(failures) if f is not None]
+        if bad:
+            raise parallel.PointError(f"{stem}: a point failed on rank {bad[0][0]}, {bad[0][1]}")
+        leaders = range(0, world.size, ranks_per_point)
+        done_by_rank = world.allgather(done)
+        per_group = [done_by_rank[r] for r in leaders]
+        mod = get_model(model)
+        # the model's own account of what this run cost (its meshes, factorisations): per
+        # process, so every group's, gathered
+        own = None
+        if hasattr(mod, "statistics") and group.rank == 0:
+            own = mod.statistics(**run_options(model, stored_options))
+        costs_by_rank = world.allgather(own)
+        costs = [costs_by_rank[r] for r in leaders]
+
+        def write():
+            cp.refresh()
+            lost = [k for k in keys if k not in cp]
+            if lost:
+                raise store.CheckpointError(f"{stem}: points {lost} are missing in {cp.path}")
+            stats = {
+                "points": len(keys),
+                "point_wall_time_s_total": float(sum(cp[k]["wall_time_s"] for k in keys)),
+                "resumed_points": len(keys) - len(todo),
+                "parallel": {
+                    "ranks": world.size,
+                    "ranks_per_point": ranks_per_point,
+                    "points_per_group": per_group,
+                },
+            }
+            if hasattr(mod, "statistics"):
+                stats["model"] = costs[0] if n_groups == 1 else costs
+            path = store.write(
+                stem,
+                _columns(c, keys, cp),
+                description=c.description,
+                parameters=params,
+                statistics=stats,
+                wall_time_s=time.perf_counter() - t_all,
+                directory=directory,
+                sources=list(code["files"]),
+            )
+            cp.discard()
+            counter.remove()
+            return path
+
+        return _on_root(world, write)
 
 
 def load(case: str, model: str, level: str, *, directory: Path = store.REFERENCE_DIR):

@@ -13,28 +13,35 @@ files (:func:`write_file`, :func:`read_file`)
     sidecar names it (``"file"``).
 
 Every sidecar carries: description, parameters, statistics, wall time, the SHA-256 of
-the data file, the provenance (package versions, git revision, source hash, date, host,
-:func:`provenance`) and, where given, the hash of the sources the data depend on
-(``"sources"``), so :func:`status` can tell data made before those sources changed.
+the data file (``"sha256"``), the provenance (package versions, git revision, source
+hash, date, host, :func:`provenance`), where given the hash of the sources the data
+depend on (``"sources"``), so :func:`status` can tell data made before those sources
+changed, and the SHA-256 of the sidecar itself (``"meta_sha256"``, :func:`meta_checksum`:
+over the canonical JSON of every other field), so a changed digit of a resolution or a
+load in a sidecar is caught like a changed digit in its data file.
 
 Files are written atomically (:func:`filters._io.write_atomic`: temporary file, fsync,
 rename), sidecar after data, so an interrupted write never leaves a corrupt pair: a data
-file whose checksum does not match its sidecar is reported by :func:`check`. Long
-generations checkpoint each computed point to ``.partial/<case>.jsonl`` (appended and
-fsynced) and resume from it (:class:`Checkpoint`).
+file or a sidecar that does not match its checksum is reported by :func:`check`. Long
+generations checkpoint each computed point to ``.partial/<case>.<fingerprint>.jsonl``
+(appended under a file lock and fsynced, each row with its own checksum; the header
+records the version of the code that computes the points, :func:`code_version`) and
+resume from it (:class:`Checkpoint`).
 """
 
 from __future__ import annotations
 
+import ast
+import contextlib
 import datetime as _dt
+import fcntl
 import hashlib
 import io
 import json
 import os
 import platform
 import subprocess
-from collections.abc import Iterable, Mapping
-from dataclasses import dataclass
+from collections.abc import Iterable, Iterator, Mapping
 from importlib import metadata
 from pathlib import Path
 
@@ -47,6 +54,10 @@ __all__ = [
     "SCHEMA_VERSION",
     "provenance",
     "source_hash",
+    "import_closure",
+    "code_version",
+    "meta_checksum",
+    "migrate_sidecars",
     "write",
     "read",
     "write_file",
@@ -57,12 +68,14 @@ __all__ = [
     "Checkpoint",
     "fingerprint",
     "ReferenceDataError",
+    "CheckpointError",
 ]
 
 #: Where the stored reference data live.
 REFERENCE_DIR = Path(__file__).resolve().parent / "reference"
-#: Version of the sidecar layout.
-SCHEMA_VERSION = 1
+#: Version of the sidecar layout (2: the sidecar carries ``meta_sha256``;
+#: :func:`migrate_sidecars` brings a version-1 sidecar to it).
+SCHEMA_VERSION = 2
 #: Keys every sidecar must carry.
 REQUIRED_KEYS = (
     "schema",
@@ -72,11 +85,21 @@ REQUIRED_KEYS = (
     "columns",
     "rows",
     "sha256",
+    "meta_sha256",
     "provenance",
     "wall_time_s",
 )
 #: Keys a file sidecar carries instead of ``columns`` and ``rows``.
-FILE_KEYS = ("schema", "case", "description", "parameters", "file", "sha256", "provenance")
+FILE_KEYS = (
+    "schema",
+    "case",
+    "description",
+    "parameters",
+    "file",
+    "sha256",
+    "meta_sha256",
+    "provenance",
+)
 
 _ROOT = Path(__file__).resolve().parents[1]
 _PACKAGES = (
@@ -95,6 +118,16 @@ MODEL_SOURCES = ("fem/**/*.py", "filters/**/*.py", "meshes/**/*.py", "validation
 
 class ReferenceDataError(ValueError):
     """A stored reference file is missing, corrupt or does not match its sidecar."""
+
+
+class CheckpointError(ReferenceDataError):
+    """A checkpoint cannot be used: a row fails its checksum, it was made by other code,
+    or another generation holds it."""
+
+
+class _OtherCode(CheckpointError):
+    """A checkpoint made by other code (or not recording its code): ``restart`` sets it
+    aside."""
 
 
 def _git(*args: str) -> str:
@@ -124,6 +157,116 @@ def source_hash(patterns: Iterable[str] = MODEL_SOURCES) -> str:
         h.update(f.relative_to(_ROOT).as_posix().encode())
         h.update(f.read_bytes())
     return h.hexdigest()
+
+
+def _module_file(name: str) -> Path | None:
+    """The repository file of module ``name`` (``a/b.py`` or ``a/b/__init__.py``)."""
+    base = _ROOT.joinpath(*name.split("."))
+    for path in (base.with_suffix(".py"), base / "__init__.py"):
+        if path.is_file():
+            return path
+    return None
+
+
+def _imported_names(path: Path, module: str) -> set[str]:
+    """Every module name an import statement of ``path`` (module ``module``) can load:
+    ``import`` and ``from ... import`` anywhere in the file (module level, inside functions
+    and ``TYPE_CHECKING`` blocks), relative ones resolved, each ``from a import b`` as
+    ``a`` and ``a.b``, and ``importlib.import_module``/``__import__`` of a literal name."""
+    package = module if path.name == "__init__.py" else module.rpartition(".")[0]
+    found: set[str] = set()
+    for node in ast.walk(ast.parse(path.read_bytes(), str(path))):
+        if isinstance(node, ast.Import):
+            found.update(a.name for a in node.names)
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                parts = package.split(".")
+                parts = parts[: len(parts) - (node.level - 1)]
+                base = ".".join(parts + ([node.module] if node.module else []))
+            else:
+                base = node.module or ""
+            found.add(base)
+            found.update(f"{base}.{a.name}" for a in node.names)
+        elif (
+            isinstance(node, ast.Call)
+            and node.args
+            and isinstance(node.args[0], ast.Constant)
+            and isinstance(node.args[0].value, str)
+            and (
+                (isinstance(node.func, ast.Attribute) and node.func.attr == "import_module")
+                or (isinstance(node.func, ast.Name) and node.func.id == "__import__")
+            )
+        ):
+            found.add(node.args[0].value)
+    return {n for n in found if n}
+
+
+def import_closure(modules: Iterable[str]) -> tuple[str, ...]:
+    """The repository source files the ``modules`` (dotted names) load, statically.
+
+    The rule: start from the files of ``modules``; for every import statement of a file
+    in the set (:func:`_imported_names`: at any place in the file, relative imports
+    resolved), add the file of each module it names that lives in this repository,
+    together with the ``__init__.py`` of every package on its dotted path (a package's
+    ``__init__`` runs when a module of it is imported); repeat until nothing is added.
+    Modules outside the repository (numpy, dolfinx, ...) are not followed: their versions
+    are in :func:`provenance`. Nothing is imported to find the closure.
+
+    Returns
+    -------
+    tuple of str
+        Repository-relative POSIX paths, sorted.
+
+    Raises
+    ------
+    ValueError
+        When a module of ``modules`` is not a file of this repository.
+
+    Examples
+    --------
+    >>> "validation/store.py" in import_closure(["validation.store"])
+    True
+    >>> any(p.startswith("reports/") for p in import_closure(["validation.cases"]))
+    False
+    """
+    todo: list[tuple[str, Path]] = []
+    for name in modules:
+        path = _module_file(name)
+        if path is None:
+            raise ValueError(f"module {name!r} is not a source file of {_ROOT}")
+        todo.append((name, path))
+    seen: dict[Path, str] = {}
+    while todo:
+        name, path = todo.pop()
+        if path in seen:
+            continue
+        seen[path] = name
+        for imported in _imported_names(path, name):
+            parts = imported.split(".")
+            for i in range(1, len(parts) + 1):
+                sub = ".".join(parts[:i])
+                f = _module_file(sub)
+                if f is not None and f not in seen:
+                    todo.append((sub, f))
+    return tuple(sorted(p.relative_to(_ROOT).as_posix() for p in seen))
+
+
+def code_version(modules: Iterable[str]) -> dict:
+    """The version of the code that ``modules`` run: their :func:`import_closure`, the
+    SHA-256 of each of its files, and :func:`source_hash` over all of them.
+
+    Returns
+    -------
+    dict
+        ``{"modules": [...], "files": {path: sha256}, "sha256": str}``.
+    """
+    modules = list(modules)
+    files = import_closure(modules)
+    return {
+        "modules": modules,
+        "files": {f: hashlib.sha256((_ROOT / f).read_bytes()).hexdigest() for f in files},
+        "sha256": source_hash(files),
+    }
 
 
 def provenance(packages: Iterable[str] = ()) -> dict:
@@ -203,7 +346,33 @@ def _sidecar(
     if sources is not None:
         patterns = list(sources)
         meta["sources"] = {"patterns": patterns, "sha256": source_hash(patterns)}
-    return (json.dumps(meta, indent=1, sort_keys=True, default=_json_default) + "\n").encode()
+    return _sealed(meta)
+
+
+def _canonical(obj) -> bytes:
+    """The canonical JSON of ``obj`` (sorted keys, no blanks) that checksums are over."""
+    return json.dumps(obj, sort_keys=True, separators=(",", ":"), default=_json_default).encode()
+
+
+def meta_checksum(meta: Mapping) -> str:
+    """SHA-256 of a sidecar's metadata: over the canonical JSON (sorted keys, no blanks,
+    floats as ``repr``) of every field except ``meta_sha256`` itself.
+
+    >>> meta_checksum({"a": 1.5, "meta_sha256": "x"}) == meta_checksum({"a": 1.5})
+    True
+    >>> meta_checksum({"a": 1.5}) == meta_checksum({"a": 1.6})
+    False
+    """
+    body = {k: v for k, v in meta.items() if k != "meta_sha256"}
+    return hashlib.sha256(_canonical(body)).hexdigest()
+
+
+def _sealed(meta: Mapping) -> bytes:
+    """The sidecar file's bytes: ``meta`` (as it reads back from JSON) with its
+    ``meta_sha256``, indented, keys sorted."""
+    meta = json.loads(json.dumps(meta, default=_json_default))
+    meta["meta_sha256"] = meta_checksum(meta)
+    return (json.dumps(meta, indent=1, sort_keys=True) + "\n").encode()
 
 
 def _plain_stem(stem: str, what: str = "case") -> str:
@@ -316,11 +485,29 @@ def _missing(case: str, directory: Path, hint: str | None) -> ReferenceDataError
     )
 
 
-def _meta(stem: str, directory: Path, hint: str | None) -> dict:
+def _verify_meta(meta: Mapping, js: Path) -> None:
+    """ReferenceDataError unless the sidecar ``js`` (read as ``meta``) matches its
+    ``meta_sha256``."""
+    if "meta_sha256" not in meta:
+        raise ReferenceDataError(
+            f"{js} has no meta_sha256 (sidecar schema {meta.get('schema')}, made before the "
+            "sidecar checksum): migrate it once with validation.store.migrate_sidecars"
+        )
+    if meta_checksum(meta) != meta["meta_sha256"]:
+        raise ReferenceDataError(
+            f"{js} does not match its meta_sha256: the sidecar was edited after it was "
+            "written (its parameters, provenance or statistics are not the recorded ones)"
+        )
+
+
+def _meta(stem: str, directory: Path, hint: str | None, verify: bool = True) -> dict:
     js = Path(directory) / f"{stem}.json"
     if not js.exists():
         raise _missing(stem, directory, hint)
-    return json.loads(js.read_text())
+    meta = json.loads(js.read_text())
+    if verify:
+        _verify_meta(meta, js)
+    return meta
 
 
 def _data(meta: dict, path: Path, verify: bool, hint: str | None) -> bytes:
@@ -335,15 +522,16 @@ def _data(meta: dict, path: Path, verify: bool, hint: str | None) -> bytes:
 def read(
     case: str, *, directory: Path = REFERENCE_DIR, verify: bool = True, hint: str | None = None
 ) -> tuple[dict[str, np.ndarray], dict]:
-    """Read a stored table: (columns name -> array, sidecar dict). Verifies the checksum.
+    """Read a stored table: (columns name -> array, sidecar dict). Verifies the checksums
+    of the data file and of the sidecar (``verify``).
 
-    ``hint``: the command that regenerates it, named when it is missing (default: the
-    reference generator's ``--case/--model/--level`` options).
+        ``hint``: the command that regenerates it, named when it is missing (default: the
+        reference generator's ``--case/--model/--level`` options).
     """
     directory = Path(directory)
     if not (directory / f"{case}.csv").exists():
         raise _missing(case, directory, hint)
-    meta = _meta(case, directory, hint)
+    meta = _meta(case, directory, hint, verify)
     raw = _data(meta, directory / f"{case}.csv", verify, hint)
     return _parse_csv(raw.decode()), meta
 
@@ -352,9 +540,9 @@ def read_file(
     stem: str, *, directory: Path = REFERENCE_DIR, verify: bool = True, hint: str | None = None
 ) -> tuple[Path, dict]:
     """A stored data file of :func:`write_file`: (its path, sidecar dict), after checking
-    its checksum (``verify``). ``hint`` as in :func:`read`."""
+    its checksum and its sidecar's (``verify``). ``hint`` as in :func:`read`."""
     directory = Path(directory)
-    meta = _meta(stem, directory, hint)
+    meta = _meta(stem, directory, hint, verify)
     if "file" not in meta:
         raise ReferenceDataError(f"{directory / stem}.json is the sidecar of a table: use read")
     path = directory / meta["file"]
@@ -368,10 +556,10 @@ def status(stem: str, *, directory: Path = REFERENCE_DIR, parameters: Mapping | 
     Returns
     -------
     str
-        ``"missing"`` (no sidecar or no data file), ``"stale"`` (the data file does not
-        match its checksum, or the stored parameters differ from ``parameters`` when
-        given), ``"outdated"`` (the sources named in its sidecar changed since it was
-        written: regenerate it) or ``"ok"``.
+        ``"missing"`` (no sidecar or no data file), ``"stale"`` (the data file or the
+        sidecar does not match its checksum, or the stored parameters differ from
+        ``parameters`` when given), ``"outdated"`` (the sources named in its sidecar
+        changed since it was written: regenerate it) or ``"ok"``.
     """
     directory = Path(directory)
     js = directory / f"{stem}.json"
@@ -379,7 +567,8 @@ def status(stem: str, *, directory: Path = REFERENCE_DIR, parameters: Mapping | 
         return "missing"
     try:
         meta = json.loads(js.read_text())
-    except json.JSONDecodeError:
+        _verify_meta(meta, js)
+    except (json.JSONDecodeError, ReferenceDataError):
         return "stale"
     path = directory / meta.get("file", f"{stem}.csv")
     if not path.exists():
@@ -402,10 +591,14 @@ def check(
     directory: Path = REFERENCE_DIR,
     schemas: Mapping[str, Iterable[str]] | None = None,
 ) -> list[str]:
-    """Verify stored items: sidecar keys and checksum; for tables also the columns
-    against the sidecar (and the expected ``schemas`` when given), row count and
-    finiteness. Returns the problems found (an empty list when everything is sound)."""
+    """Verify stored items: sidecar keys, the data file's and the sidecar's checksums;
+    for tables also the columns against the sidecar (and the expected ``schemas`` when
+    given), row count and finiteness. Returns the problems found (an empty list when
+    everything is sound); a ``directory`` that does not exist is a problem, not an empty
+    set of sound files. Which files must exist is :func:`validation.manifest.check`'s."""
     directory = Path(directory)
+    if not directory.is_dir():
+        return [f"{directory}: no such directory (nothing to check)"]
     if cases is None:
         cases = sorted(p.stem for p in directory.glob("*.json"))
     problems = []
@@ -442,30 +635,223 @@ def check(
     return problems
 
 
-@dataclass
+#: The note :func:`migrate_sidecars` leaves in each sidecar it migrates (``"migrated"``).
+MIGRATION_NOTE = (
+    "sidecar migrated from schema 1 to 2 by validation.store.migrate_sidecars on {date} "
+    "without recomputing: meta_sha256 (SHA-256 of the canonical JSON of this sidecar "
+    "without that field) added; the data file, its sha256, the parameters, the statistics "
+    "and the provenance are the ones recorded when the data were made"
+)
+
+
+def migrate_sidecars(directory: Path = REFERENCE_DIR, *, recursive: bool = True) -> list[Path]:
+    """Bring every schema-1 sidecar under ``directory`` to schema 2, once, in place.
+
+    A sidecar gains ``meta_sha256`` (:func:`meta_checksum`), its ``schema`` becomes 2 and
+    a ``"migrated"`` note (:data:`MIGRATION_NOTE`, with the date) says so; every other
+    field, the provenance included, is kept as it was, and no data file is touched. A
+    sidecar whose data file does not match its ``sha256`` is not sealed (that would
+    certify corrupt data): the migration stops with an error before writing anything.
+    Sidecars already at schema 2 are left alone, so a second run changes nothing.
+    Checkpoints (``.partial``) are not sidecars and are skipped.
+
+    Parameters
+    ----------
+    directory : Path
+        The stored data folder (default ``validation/reference``).
+    recursive : bool
+        Also the sub-folders (``fields/``, ``fig2_random/``, ``fig9_interaction/``).
+
+    Returns
+    -------
+    list of Path
+        The sidecars rewritten.
+
+    Raises
+    ------
+    ReferenceDataError
+        When ``directory`` does not exist, or a data file fails its checksum.
+    """
+    directory = Path(directory)
+    if not directory.is_dir():
+        raise ReferenceDataError(f"{directory}: no such directory")
+    found = directory.rglob("*.json") if recursive else directory.glob("*.json")
+    todo = []
+    for js in sorted(found):
+        if ".partial" in js.relative_to(directory).parts:
+            continue
+        meta = json.loads(js.read_text())
+        if meta.get("schema") != 1 or "meta_sha256" in meta:
+            continue
+        data = js.parent / meta.get("file", f"{js.stem}.csv")
+        if not data.exists() or hashlib.sha256(data.read_bytes()).hexdigest() != meta.get("sha256"):
+            raise ReferenceDataError(f"{data} does not match the checksum in {js}: not migrated")
+        todo.append((js, meta))
+    date = _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds")
+    for js, meta in todo:
+        meta["schema"] = SCHEMA_VERSION
+        meta["migrated"] = MIGRATION_NOTE.format(date=date)
+        write_atomic(js, _sealed(meta))
+    return [js for js, _ in todo]
+
+
+def _row_checksum(key: str, value) -> str:
+    """SHA-256 of the canonical JSON of a checkpoint row's ``{"key", "value"}``."""
+    return hashlib.sha256(_canonical({"key": key, "value": value})).hexdigest()
+
+
 class Checkpoint:
     """Append-only record of computed points, so an interrupted generation resumes.
 
-    Each :meth:`record` appends one JSON line and fsyncs it; a torn last line (the
-    process killed mid-write) is ignored on reload. The file is keyed by case and by a
-    fingerprint of the parameters, so changed parameters start afresh.
+    The file ``<directory>/<case>.<fingerprint[:12]>.jsonl`` is named by the case and a
+    fingerprint of its parameters (changed parameters start afresh in another file). Its
+    first line is a header recording ``code``, the version of the code that computes the
+    points (:func:`code_version`); every further line is one point,
+    ``{"key", "value", "sha256"}``, the SHA-256 over the canonical JSON of key and value.
+
+    On opening, every line is verified before it is used:
+
+    - a line that is not JSON is a torn write (a process killed mid-write, or a torn
+      fragment another writer's line was appended after) and is ignored: that point is
+      computed again;
+    - a row that parses but fails its checksum (edited by hand, or corrupted) raises
+      :class:`CheckpointError` naming the file, the line and the key: the file is
+      refused, not silently repaired;
+    - a header whose code differs from ``code`` (a resume after a change of the code the
+      points depend on) raises :class:`CheckpointError` naming the changed files, unless
+      ``restart``: then the old file is kept aside as ``<name>.superseded-<UTC time>.jsonl``
+      (:attr:`superseded`) and the generation starts afresh. So one stored file never
+      mixes the results of two code versions. A file without a header (written before
+      checkpoints recorded their code) is refused the same way.
+
+    Rows are appended under an exclusive ``flock`` of the file and fsynced, so several
+    processes (the groups of an MPI generation, :func:`validation.cases.generate`) can
+    append to one checkpoint; a writer that finds a torn fragment at the end of the file
+    first ends it with a newline, so its own row stays intact.
+
+    Parameters
+    ----------
+    case : str
+        File stem of the generated item.
+    fingerprint : str
+        :func:`fingerprint` of its parameters.
+    directory : Path
+        Where the checkpoints live (``validation/reference/.partial``).
+    code : mapping or None
+        :func:`code_version` of the computing code (None: not recorded, and not checked).
+    restart : bool
+        Set a checkpoint made by other code aside instead of refusing it.
+    load : bool
+        Read the existing rows (False: a writer that only appends, as the other groups
+        of an MPI run do once the first rank has opened the file).
+
+    Raises
+    ------
+    CheckpointError
+        As above.
     """
 
-    case: str
-    fingerprint: str
-    directory: Path = REFERENCE_DIR / ".partial"
-
-    def __post_init__(self) -> None:
-        self.directory = Path(self.directory)
-        self.path = self.directory / f"{self.case}.{self.fingerprint[:12]}.jsonl"
+    def __init__(
+        self,
+        case: str,
+        fingerprint: str,
+        directory: Path = REFERENCE_DIR / ".partial",
+        *,
+        code: Mapping | None = None,
+        restart: bool = False,
+        load: bool = True,
+    ) -> None:
+        self.case = case
+        self.fingerprint = fingerprint
+        self.directory = Path(directory)
+        self.path = self.directory / f"{case}.{fingerprint[:12]}.jsonl"
+        self.code = None if code is None else json.loads(_canonical(code))
+        #: Lines ignored as torn writes when the file was read.
+        self.torn = 0
+        #: Where a checkpoint made by other code was set aside (``restart``), else None.
+        self.superseded: Path | None = None
         self._done: dict[str, dict] = {}
-        if self.path.exists():
-            for line in self.path.read_text().splitlines():
-                try:
-                    rec = json.loads(line)
-                except json.JSONDecodeError:
-                    continue  # torn write of the last line
-                self._done[rec["key"]] = rec["value"]
+        if not load:
+            return
+        try:
+            self.refresh()
+        except CheckpointError as exc:
+            if not restart or not isinstance(exc, _OtherCode):
+                raise
+            stamp = _dt.datetime.now(_dt.UTC).strftime("%Y%m%dT%H%M%SZ")
+            self.superseded = self.path.with_name(f"{self.path.stem}.superseded-{stamp}.jsonl")
+            os.replace(self.path, self.superseded)
+            self._done = {}
+            self.torn = 0
+
+    def _header(self) -> dict:
+        head = {"checkpoint": 1, "case": self.case, "fingerprint": self.fingerprint}
+        head["code"] = self.code
+        head["sha256"] = hashlib.sha256(_canonical(head)).hexdigest()
+        return head
+
+    def refresh(self) -> None:
+        """Read the file again (the rows other writers appended since), verifying every
+        line (class docstring)."""
+        self._done = {}
+        self.torn = 0
+        if not self.path.exists():
+            return
+        header = None
+        for n, line in enumerate(self.path.read_text().splitlines(), start=1):
+            if not line.strip():
+                continue
+            try:
+                rec = json.loads(line)
+            except json.JSONDecodeError:
+                self.torn += 1  # torn write
+                continue
+            if not isinstance(rec, dict):
+                raise CheckpointError(f"{self.path}, line {n}: not a checkpoint record")
+            if "checkpoint" in rec:
+                if header is not None or self._done:
+                    raise CheckpointError(f"{self.path}, line {n}: a second header")
+                header = rec
+                self._check_header(rec, n)
+                continue
+            if header is None:
+                raise _OtherCode(
+                    f"{self.path} has no header recording the code version it was made "
+                    "with (written before checkpoints recorded it): its points cannot be "
+                    "trusted to come from the current code; restart the generation "
+                    "(restart=True, --restart) to set it aside"
+                )
+            key = rec.get("key")
+            if not isinstance(key, str) or "value" not in rec:
+                raise CheckpointError(f"{self.path}, line {n}: a row without key or value")
+            if rec.get("sha256") != _row_checksum(key, rec["value"]):
+                raise CheckpointError(
+                    f"{self.path}, line {n}: the row of key {key!r} does not match its "
+                    "checksum (edited or corrupted): refusing the checkpoint; delete that "
+                    "line to compute the point again"
+                )
+            self._done[key] = rec["value"]
+
+    def _check_header(self, head: dict, n: int) -> None:
+        body = {k: v for k, v in head.items() if k != "sha256"}
+        if head.get("sha256") != hashlib.sha256(_canonical(body)).hexdigest():
+            raise CheckpointError(f"{self.path}, line {n}: the header fails its checksum")
+        if head.get("fingerprint") != self.fingerprint:
+            raise CheckpointError(
+                f"{self.path}: made for other parameters (fingerprint "
+                f"{str(head.get('fingerprint'))[:12]}...)"
+            )
+        if self.code is None or head.get("code") == self.code:
+            return
+        old = (head.get("code") or {}).get("files", {})
+        new = self.code.get("files", {})
+        changed = sorted(f for f in set(old) | set(new) if old.get(f) != new.get(f))
+        raise _OtherCode(
+            f"{self.path} was made by other code: changed since then: "
+            f"{', '.join(changed) or 'the list of modules'}. Its points are not used with "
+            "the current code: restore that code to resume, or restart the generation "
+            "(restart=True, --restart), which keeps the old file aside"
+        )
 
     def __contains__(self, key: str) -> bool:
         return key in self._done
@@ -476,15 +862,63 @@ class Checkpoint:
     def __len__(self) -> int:
         return len(self._done)
 
-    def record(self, key: str, value: Mapping) -> None:
-        """Store one computed point (JSON-serialisable mapping) durably."""
+    def _append(self, line: str | None) -> None:
+        """Append ``line`` (None: nothing) under the file lock, after the header when the
+        file is new, and fsync."""
         self.directory.mkdir(parents=True, exist_ok=True)
-        line = json.dumps({"key": key, "value": dict(value)}, default=_json_default)
-        with self.path.open("a") as fh:
-            fh.write(line + "\n")
-            fh.flush()
-            os.fsync(fh.fileno())
-        self._done[key] = dict(value)
+        fd = os.open(self.path, os.O_RDWR | os.O_APPEND | os.O_CREAT, 0o644)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX)
+            size = os.fstat(fd).st_size
+            text = "" if line is None else line + "\n"
+            if size == 0:
+                text = json.dumps(self._header()) + "\n" + text
+            elif os.pread(fd, 1, size - 1) != b"\n":
+                text = "\n" + text  # end a torn fragment first
+            os.write(fd, text.encode())
+            os.fsync(fd)
+        finally:
+            os.close(fd)  # releases the lock
+
+    def create(self) -> None:
+        """Write the header of a new file, so that writers opened with ``load=False``
+        append to a checkpoint that records its code version."""
+        self._append(None)
+
+    def record(self, key: str, value: Mapping) -> None:
+        """Store one computed point (JSON-serialisable mapping) durably; the value kept
+        is the one that reads back from the file (so a resumed run, an MPI run and a
+        serial run build their files from the same numbers)."""
+        value = json.loads(_canonical(dict(value)))
+        row = {"key": key, "value": value, "sha256": _row_checksum(key, value)}
+        self._append(json.dumps(row))
+        self._done[key] = value
+
+    @contextlib.contextmanager
+    def lock(self) -> Iterator[None]:
+        """Hold ``<name>.lock`` exclusively for the duration of a generation.
+
+        Raises
+        ------
+        CheckpointError
+            When another process holds it (another generation of the same item is
+            running); the lock dies with its process, so a killed run leaves none.
+        """
+        self.directory.mkdir(parents=True, exist_ok=True)
+        path = self.path.with_suffix(".lock")
+        fd = os.open(path, os.O_WRONLY | os.O_CREAT, 0o644)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            os.close(fd)
+            raise CheckpointError(
+                f"another generation of {self.case} is running (it holds {path})"
+            ) from None
+        try:
+            yield
+        finally:
+            path.unlink(missing_ok=True)
+            os.close(fd)
 
     def discard(self) -> None:
         """Remove the checkpoint file once the case has been written."""

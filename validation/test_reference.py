@@ -1,4 +1,9 @@
-"""The reference itself: stored for every case, sound files, and converged.
+"""The reference itself: stored for every case, every declared file present and sound,
+and converged.
+
+The tests are parametrised over the declared files (:data:`validation.cases.STORED`),
+not over the files found, so a deleted reference file fails them (and
+:func:`test_declared_files_are_present_and_sound` names it) instead of removing tests.
 
 Convergence: every case stored at two accuracy levels of a reference model shall agree
 within the tolerance the comparisons need. The comparisons judge fast models at 1-3 dB
@@ -22,7 +27,7 @@ import pytest
 
 from filters import bands
 from filters.models import names
-from validation import cases, compare, store
+from validation import cases, compare, manifest
 from validation.compare import dipped_levels, fig6_levels
 
 REFERENCE_MODELS = names(reference=True)
@@ -45,7 +50,7 @@ def _fig6_partner_levels(case, model, refdir, others=("finer", "coarse"), fine=N
     lp = np.full_like(lf, np.nan)
     used = np.full(c.shape, "", dtype=object)
     for other in others:
-        if not compare.available(case, model, other, directory=refdir):
+        if not cases.stored(case, model, other):
             continue
         cols, _ = cases.load(case, model, other, directory=refdir)
         fo = np.round(np.asarray(cols["f_nd"], dtype=float), 9)
@@ -74,47 +79,42 @@ def _fig6_within(case, model, c, level, other):
     return ok | compare.unconverged_bands(case, c, model)
 
 
-def test_every_case_has_a_reference(refdir):
-    """Every reference case shall be stored for at least one reference model."""
-    missing = []
-    for case in cases.CASES:
-        try:
-            compare.reference_for(case, directory=refdir)
-        except store.ReferenceDataError:
-            missing.append(case)
-    assert not missing, f"no reference stored for {missing}"
+def test_every_case_has_a_reference():
+    """Every reference case shall be declared stored for at least one reference model at
+    its fine level."""
+    missing = [
+        case
+        for case in cases.CASES
+        if not any(cases.stored(case, m, cases.stored_level(m)) for m in REFERENCE_MODELS)
+    ]
+    assert not missing, f"no reference declared for {missing}"
 
 
-def test_stored_files_are_sound(refdir):
-    """Every stored file shall match its sidecar's checksum, columns and schema."""
-    schemas = {}
-    for p in refdir.glob("*__*__*.json"):
-        case = p.stem.split("__")[0]
-        if case in cases.CASES:
-            schemas[p.stem] = cases.schema(case)
-    assert store.check(directory=refdir, schemas=schemas) == []
+def test_declared_files_are_present_and_sound(refdir):
+    """Every declared reference file shall be present, no undeclared one, and every stored
+    file shall match its checksums (data and sidecar), columns and schema
+    (:func:`validation.manifest.check`)."""
+    result = manifest.check(refdir)
+    assert result.ok, "\n".join(result.problems)
 
 
-def _pairs(refdir):
-    """(model, case, other level): the fine level is checked against the finer level when
-    stored (the direct evidence that fine is converged), else against the coarse one."""
+def _pairs():
+    """(model, case, other level) for every reference model and case declared at fine:
+    the fine level is checked against the finer level when declared (the direct evidence
+    that fine is converged), else against the coarse one."""
     out = []
     for model in REFERENCE_MODELS:
         for case in cases.CASES:
-            if not compare.available(case, model, "fine", directory=refdir):
+            if not cases.stored(case, model, "fine"):
                 continue
             for other in ("finer", "coarse"):
-                if compare.available(case, model, other, directory=refdir):
+                if cases.stored(case, model, other):
                     out.append((model, case, other))
                     break
     return out
 
 
-def _stored_pairs():
-    return _pairs(store.REFERENCE_DIR)
-
-
-@pytest.mark.parametrize(("model", "case", "other"), _stored_pairs())
+@pytest.mark.parametrize(("model", "case", "other"), _pairs())
 def test_reference_converged(model, case, other, refdir):
     """The fine level of a reference model shall agree with its finer (else coarse) level
     within the stated tolerance (module docstring); a Fig. 6 band against the finest
@@ -146,7 +146,7 @@ def test_reference_converged(model, case, other, refdir):
 
 
 def _cross_cases():
-    return [c for c in cases.CASES if compare.available(c, *FIRST) and c != "hertz_smooth"]
+    return [c for c in cases.CASES if cases.stored(c, *FIRST) and c != "hertz_smooth"]
 
 
 @pytest.mark.parametrize("case", _cross_cases())
@@ -190,6 +190,7 @@ def _unconverged():
             band,
             marks=pytest.mark.xfail(
                 strict=True,
+                raises=AssertionError,  # a missing file is a failure, not the expected one
                 reason=(
                     f"{model} fine differs from its finest partner level by {d} dB in the "
                     f"{band} band (measured)"

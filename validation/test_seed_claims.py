@@ -12,11 +12,13 @@ name the reference used.
 import numpy as np
 import pytest
 
-from validation import compare, store
+from validation import cases, compare
 
 
 def _fig6_refs():
-    return compare.references_for("fig6_cr10", directory=store.REFERENCE_DIR) or [None]
+    """Every reference declared stored for Fig. 6 at CR 10 (not the ones found: a deleted
+    file fails these tests instead of removing them)."""
+    return [r for r in compare.REFERENCES if cases.stored("fig6_cr10", *r)] or [None]
 
 
 # the seed's Fig. 6 tolerances (section 5.1)

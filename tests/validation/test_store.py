@@ -1,6 +1,7 @@
 """Reference-data storage (validation/store.py): atomic files, checksums, resume."""
 
 import json
+import shutil
 
 import numpy as np
 import pytest
@@ -60,7 +61,8 @@ def test_missing_case_names_the_command(tmp_path):
 
 
 def test_checkpoint_resumes_and_survives_a_torn_line(tmp_path):
-    """Recorded points shall survive a restart, and a torn last line shall be ignored."""
+    """Recorded points shall survive a restart, and a torn last line shall be ignored; a
+    row appended after a torn fragment (another writer) shall be kept whole."""
     fp = store.fingerprint({"x": 1})
     cp = store.Checkpoint("c", fp, directory=tmp_path)
     cp.record("p0", {"F_N": 1.0})
@@ -69,7 +71,10 @@ def test_checkpoint_resumes_and_survives_a_torn_line(tmp_path):
         fh.write('{"key": "p2", "val')  # killed mid-write
     again = store.Checkpoint("c", fp, directory=tmp_path)
     assert "p0" in again and "p1" in again and "p2" not in again
-    assert again["p1"] == {"F_N": 2.0}
+    assert again["p1"] == {"F_N": 2.0} and again.torn == 1
+    again.record("p3", {"F_N": 3.0})  # a writer after the torn fragment
+    third = store.Checkpoint("c", fp, directory=tmp_path)
+    assert third["p3"] == {"F_N": 3.0} and "p2" not in third and third.torn == 1
     other = store.Checkpoint("c", store.fingerprint({"x": 2}), directory=tmp_path)
     assert len(other) == 0
     again.discard()
@@ -111,6 +116,9 @@ def test_file_round_trip_checksum_and_status(tmp_path):
     side = json.loads(js.read_text())
     side["sources"]["sha256"] = "0" * 64  # as if validation/store.py had changed since
     js.write_text(json.dumps(side))
+    assert store.status("scene__kind", directory=tmp_path) == "stale"  # an edited sidecar
+    side["meta_sha256"] = store.meta_checksum(side)  # as if written so by the store
+    js.write_text(json.dumps(side))
     assert store.status("scene__kind", directory=tmp_path) == "outdated"
     path.write_bytes(data + b" ")
     assert store.status("scene__kind", directory=tmp_path) == "stale"
@@ -140,3 +148,134 @@ def test_read_table_reads_user_csv(tmp_path):
     cols = store.read_table(p)
     assert list(cols) == ["x_m", "q_m"]
     assert_array_equal(cols["q_m"], [1e-6, 2e-6, 3e-6])
+
+
+# --- sidecar checksum -------------------------------------------------------------------
+def _edit_sidecar(path, old, new):
+    text = path.read_text()
+    assert text.count(old) == 1, old
+    path.write_text(text.replace(old, new))
+
+
+def test_a_changed_digit_in_a_sidecar_is_caught(tmp_path):
+    """A changed digit of the resolution or of the load in a stored sidecar (the data file
+    untouched) shall fail the check, the read and the status, naming meta_sha256; the
+    stored files of the project as they are shall pass."""
+    stem = "fig6_cr10__fem__fine"
+    for edit in (
+        ('"resolution": 6.0', '"resolution": 6.5'),
+        ('"load_N": 26397.05', '"load_N": 26397.06'),
+    ):
+        for suffix in (".csv", ".json"):
+            shutil.copy(store.REFERENCE_DIR / f"{stem}{suffix}", tmp_path)
+        assert store.check(directory=tmp_path) == []
+        _edit_sidecar(tmp_path / f"{stem}.json", *edit)
+        problems = store.check(directory=tmp_path)
+        assert len(problems) == 1 and "meta_sha256" in problems[0], problems
+        with pytest.raises(store.ReferenceDataError, match="edited after it was written"):
+            store.read(stem, directory=tmp_path)
+        assert store.status(stem, directory=tmp_path) == "stale"
+
+
+def test_check_of_a_missing_directory_is_a_problem(tmp_path):
+    """Checking a directory that does not exist shall report it, not 0 sound files."""
+    problems = store.check(directory=tmp_path / "nonexistent")
+    assert problems == [f"{tmp_path / 'nonexistent'}: no such directory (nothing to check)"]
+
+
+def test_migration_adds_the_sidecar_checksum_once(tmp_path):
+    """A schema-1 sidecar (no meta_sha256) shall fail the check with the migration named;
+    migrate_sidecars shall seal it without touching the data file or any other field
+    (provenance kept), once; a data file that fails its checksum shall not be sealed."""
+    _write(tmp_path)
+    js, csv = tmp_path / "demo_case.json", tmp_path / "demo_case.csv"
+    old = json.loads(js.read_text())
+    old.pop("meta_sha256")
+    old["schema"] = 1
+    js.write_text(json.dumps(old, indent=1, sort_keys=True) + "\n")
+    data = csv.read_bytes()
+    problems = store.check(directory=tmp_path)
+    assert len(problems) == 1 and "migrate_sidecars" in problems[0]
+    assert store.migrate_sidecars(tmp_path) == [js]
+    new = json.loads(js.read_text())
+    assert csv.read_bytes() == data and store.check(directory=tmp_path) == []
+    assert new["schema"] == 2 and "without recomputing" in new["migrated"]
+    assert {k: v for k, v in new.items() if k not in ("schema", "migrated", "meta_sha256")} == {
+        k: v for k, v in old.items() if k != "schema"
+    }
+    assert store.migrate_sidecars(tmp_path) == []  # a second run changes nothing
+    js.write_text(json.dumps(old))
+    csv.write_bytes(data + b"1\n")
+    with pytest.raises(store.ReferenceDataError, match="not migrated"):
+        store.migrate_sidecars(tmp_path)
+    assert "migrated" not in json.loads(js.read_text())
+
+
+# --- checkpoint verification and code version ----------------------------------------------
+CODE = {"modules": ["m"], "files": {"filters/x.py": "1" * 64, "fem/y.py": "2" * 64}, "sha256": "a"}
+
+
+def test_an_edited_checkpoint_row_is_refused(tmp_path):
+    """A checkpoint row edited so that it still parses shall be refused, naming the file,
+    the line and the key."""
+    fp = store.fingerprint({"x": 1})
+    cp = store.Checkpoint("c", fp, directory=tmp_path, code=CODE)
+    cp.record("p0", {"q_m": 1.25e-6})
+    cp.record("p1", {"q_m": 2.5e-6})
+    cp.path.write_text(cp.path.read_text().replace("2.5e-06", "2.6e-06"))
+    with pytest.raises(
+        store.CheckpointError, match=r"c\.[0-9a-f]{12}\.jsonl, line 3: the row of key 'p1'"
+    ):
+        store.Checkpoint("c", fp, directory=tmp_path, code=CODE)
+
+
+def test_a_checkpoint_of_other_code_is_refused_or_set_aside(tmp_path):
+    """Opening a checkpoint made by other code shall raise, naming the changed files;
+    with restart the old file shall be kept aside and the new one start empty. A file
+    without a header (made before checkpoints recorded their code) shall be refused."""
+    fp = store.fingerprint({"x": 1})
+    cp = store.Checkpoint("c", fp, directory=tmp_path, code=CODE)
+    cp.record("p0", {"q_m": 1.0})
+    changed = {**CODE, "files": {**CODE["files"], "fem/y.py": "3" * 64}}
+    with pytest.raises(store.CheckpointError, match=r"changed since then: fem/y\.py\."):
+        store.Checkpoint("c", fp, directory=tmp_path, code=changed)
+    fresh = store.Checkpoint("c", fp, directory=tmp_path, code=changed, restart=True)
+    assert len(fresh) == 0 and fresh.superseded.exists() and not fresh.path.exists()
+    assert "p0" in fresh.superseded.read_text()
+    cp.path.write_text('{"key": "p0", "value": {"q_m": 1.0}}\n')  # the old format
+    with pytest.raises(store.CheckpointError, match="no header recording the code version"):
+        store.Checkpoint("c", fp, directory=tmp_path, code=CODE)
+
+
+def test_a_running_generation_holds_its_checkpoint(tmp_path):
+    """A second holder of a checkpoint's lock shall be refused while the first runs."""
+    cp = store.Checkpoint("c", store.fingerprint({}), directory=tmp_path)
+    with cp.lock():
+        other = store.Checkpoint("c", store.fingerprint({}), directory=tmp_path)
+        with pytest.raises(store.CheckpointError, match="another generation of c is running"):
+            with other.lock():
+                pass
+    with other.lock():  # released
+        pass
+
+
+def test_import_closure_follows_imports_and_stops_at_the_repository():
+    """The closure of the finite elements and the cases shall hold the modules they load
+    (at module level, inside functions, relative), their packages' __init__, and nothing
+    of reports/ or of another model."""
+    files = store.import_closure(["fem", "validation.cases"])
+    for f in (
+        "fem/__init__.py",
+        "fem/contact.py",
+        "meshes/block.py",
+        "meshes/__init__.py",
+        "filters/models.py",
+        "validation/cases.py",
+        "validation/store.py",
+        "validation/__init__.py",
+    ):
+        assert f in files, f
+    assert not [f for f in files if f.startswith(("reports/", "tests/"))], files
+    assert "filters/boussinesq.py" not in files and "filters/mattress.py" not in files
+    with pytest.raises(ValueError, match="not a source file"):
+        store.import_closure(["numpy"])

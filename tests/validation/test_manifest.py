@@ -1,0 +1,178 @@
+"""The manifest of the stored reference files (validation/manifest.py, cases.STORED):
+a deleted, an undeclared or a tampered file is reported, and fails ``pytest validation/``
+instead of removing tests."""
+
+import os
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from validation import cases, manifest, store
+
+ROOT = Path(__file__).resolve().parents[2]
+DELETED = "fig6_cr10__fem__fine"
+
+
+@pytest.fixture
+def refcopy(tmp_path):
+    """A copy of the stored reference folder."""
+    dst = tmp_path / "reference"
+    shutil.copytree(store.REFERENCE_DIR, dst, ignore=shutil.ignore_patterns(".partial"))
+    return dst
+
+
+def test_declaration_is_complete_and_names_real_combinations():
+    """Every combination of case, model and level shall be either stored or declared not
+    stored with a reason, and every NOT_STORED entry shall name an existing case, model
+    and level (a typo would silently declare nothing)."""
+    for key, reason in cases.NOT_STORED.items():
+        assert reason, key
+        if isinstance(key, str):
+            assert key in cases.LEVELS, key
+            continue
+        case, model, level = key
+        assert case in cases.CASES and model in cases.LEVELS and level in cases.LEVELS[model], key
+    for case in cases.CASES:
+        for model, levels in cases.LEVELS.items():
+            for level in levels:
+                declared = cases.stored(case, model, level)
+                assert declared != (cases.not_stored_reason(case, model, level) is not None)
+    # the deliberate gaps of today's data, as declared
+    assert not cases.stored("fig5_load_amplitude", "fem", "coarse")
+    assert not any(cases.stored(c, "dprs", "default") for c in cases.CASES)
+    assert cases.stored("fig6_cr10", "fem", "finer")
+
+
+def test_the_stored_files_match_the_manifest_exactly():
+    """The stored reference folder shall hold exactly the declared case files, all sound."""
+    stems = {p.stem for p in store.REFERENCE_DIR.glob("*__*__*.csv")}
+    assert stems == {e.stem for e in manifest.entries()}
+    result = manifest.check()
+    assert result.ok, result.problems
+    assert result.declared == len(cases.STORED) == len(stems)
+
+
+def test_a_deleted_file_is_reported_with_its_command(refcopy):
+    """Deleting a declared file (either half of the pair) shall be a problem naming the
+    file and the command that regenerates it."""
+    (refcopy / f"{DELETED}.csv").unlink()
+    (refcopy / f"{DELETED}.json").unlink()
+    (refcopy / "fig6_cr1__fem__coarse.json").unlink()
+    result = manifest.check(refcopy)
+    assert not result.ok
+    text = "\n".join(result.problems)
+    assert f"{DELETED}: declared stored but .csv and .json missing" in text
+    assert "--case fig6_cr10 --model fem --level fine'" in text
+    assert "fig6_cr1__fem__coarse: declared stored but .json missing" in text
+    assert "problem(s)" in result.summary()
+
+
+def test_an_undeclared_file_and_a_missing_directory_are_reported(refcopy, tmp_path):
+    """A case file the manifest does not declare shall be reported with the reason it is
+    not stored; checking a directory that does not exist shall be an error."""
+    for suffix in (".csv", ".json"):
+        shutil.copy(
+            refcopy / f"fig5_load_amplitude__fem__fine{suffix}",
+            refcopy / f"fig5_load_amplitude__fem__coarse{suffix}",
+        )
+    problems = manifest.check(refcopy).problems
+    assert any(
+        p.startswith("fig5_load_amplitude__fem__coarse: not a declared reference file")
+        and "NOT_STORED" in p
+        for p in problems
+    ), problems
+    missing = manifest.check(tmp_path / "nonexistent")
+    assert not missing.ok and missing.checked == 0
+    assert missing.problems == (f"{tmp_path / 'nonexistent'}: no such directory",)
+
+
+def test_a_tampered_sidecar_in_a_subfolder_is_reported(refcopy):
+    """The check shall cover the sub-folders' sidecars too (Fig. 2, Fig. 9, fields)."""
+    js = refcopy / "fig2_random" / "summary.json"
+    js.write_text(js.read_text().replace('"schema": 2', '"schema": 3'))
+    problems = manifest.check(refcopy).problems
+    assert len(problems) == 1 and problems[0].startswith("fig2_random/summary: "), problems
+
+
+def test_plan_selects_declared_files_only():
+    """The default generation plan shall be the manifest; a selection matching only
+    undeclared combinations shall be refused with the reason."""
+    assert manifest.plan() == list(manifest.entries())
+    assert [e.stem for e in manifest.plan(["hertz_smooth"], ["fem"], ["coarse"])] == [
+        "hertz_smooth__fem__coarse"
+    ]
+    with pytest.raises(ValueError, match="finer one"):
+        manifest.plan(["fig5_load_amplitude"], ["fem"], ["coarse"])
+    with pytest.raises(ValueError, match=r"unknown model\(s\) \['nope'\]"):
+        manifest.plan(model=["nope"])
+
+
+def _pytest(*args):
+    return subprocess.run(
+        [sys.executable, "-m", "pytest", "-p", "no:cacheprovider", *args],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=600,
+        env={**os.environ, "PYTHONPATH": str(ROOT)},
+        check=False,
+    )
+
+
+def _collected(out) -> int:
+    m = re.search(r"(\d+) tests? collected", out.stdout)
+    assert m, out.stdout[-2000:] + out.stderr[-2000:]
+    return int(m.group(1))
+
+
+def test_pytest_validation_fails_on_a_deleted_file(refcopy):
+    """With fig6_cr10__fem__fine.{csv,json} deleted from a copy of the reference folder,
+    ``pytest validation/`` shall collect as many tests as on the intact copy, and the
+    reference tests shall fail, naming the file."""
+    intact = _collected(
+        _pytest("--collect-only", "-q", "validation/", "--reference-dir", str(refcopy))
+    )
+    (refcopy / f"{DELETED}.csv").unlink()
+    (refcopy / f"{DELETED}.json").unlink()
+    after = _collected(
+        _pytest("--collect-only", "-q", "validation/", "--reference-dir", str(refcopy))
+    )
+    assert after == intact
+    run = _pytest("-q", "validation/test_reference.py", "--reference-dir", str(refcopy))
+    assert run.returncode == 1, run.stdout[-3000:]
+    failed = set(re.findall(r"^FAILED validation/test_reference\.py::(\S+)", run.stdout, re.M))
+    assert {
+        "test_declared_files_are_present_and_sound",
+        "test_reference_converged[fem-fig6_cr10-finer]",
+        "test_boussinesq_agrees_with_the_finite_elements[fig6_cr10]",
+        "test_fem_converged_in_its_hardest_bands[fem-fig6_cr10-1.0]",
+    } <= failed, run.stdout[-3000:]
+    assert f"{DELETED}: declared stored but .csv and .json missing" in run.stdout
+
+
+def test_generate_writes_the_declared_selection(tmp_path):
+    """manifest.generate shall write the declared files of a selection, report each, and
+    leave a folder whose declared part checks sound."""
+    seen = []
+    paths = manifest.generate(
+        ["hertz_smooth"],
+        ["mattress", "window"],
+        directory=tmp_path,
+        progress=False,
+        written=seen.append,
+    )
+    assert (
+        paths
+        == seen
+        == [
+            tmp_path / "hertz_smooth__window__default.csv",
+            tmp_path / "hertz_smooth__mattress__default.csv",
+        ]
+    )
+    problems = manifest.check(tmp_path).problems
+    assert problems and all("declared stored but" in p for p in problems)  # only the others
+    assert not [p for p in problems if p.startswith("hertz_smooth__mattress__default")]
