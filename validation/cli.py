@@ -14,7 +14,6 @@ import sys
 from pathlib import Path
 
 from filters.cli import guarded
-from filters.models import names
 
 __all__ = ["register"]
 
@@ -39,7 +38,7 @@ def register(subparsers) -> None:
         "--model",
         action="append",
         default=None,
-        help="model name (repeatable; default: boussinesq and fem)",
+        help="model name (repeatable; default: every model with declared stored files)",
     )
     gen.add_argument(
         "--level",
@@ -47,8 +46,23 @@ def register(subparsers) -> None:
         dest="level",
         action="append",
         default=None,
-        help="accuracy level, e.g. fine or coarse (repeatable; default: all levels of the model)",
+        help="accuracy level, e.g. fine or coarse (repeatable; default: every declared level)",
     )
+    gen.add_argument(
+        "--ranks-per-point",
+        type=int,
+        default=1,
+        metavar="K",
+        help="under mpiexec/srun: MPI ranks that solve one point together (default 1; "
+        "the number of ranks must be a multiple of K)",
+    )
+    gen.add_argument(
+        "--restart",
+        action="store_true",
+        help="set aside a checkpoint made by other code and start afresh (a resume after "
+        "a code change is refused otherwise)",
+    )
+    gen.add_argument("--no-progress", action="store_true", help="no progress bars")
     gen.add_argument(
         "--directory", type=Path, default=None, help="output folder (default validation/reference)"
     )
@@ -59,7 +73,7 @@ def register(subparsers) -> None:
 
 
 def _cmd_reference(args: argparse.Namespace, *, parser: argparse.ArgumentParser) -> int:
-    from validation import cases, store
+    from validation import manifest, store
 
     if args.action is None:
         if not args.check:
@@ -68,27 +82,20 @@ def _cmd_reference(args: argparse.Namespace, *, parser: argparse.ArgumentParser)
         args.directory = None
     directory = args.directory or store.REFERENCE_DIR
     if args.action == "check":
-        schemas = {}
-        for stem in sorted(p.stem for p in Path(directory).glob("*.json")):
-            case = stem.split("__")[0]
-            if case in cases.CASES:
-                schemas[stem] = cases.schema(case)
-        problems = store.check(directory=directory, schemas=schemas)
-        n = len(list(Path(directory).glob("*.json")))
-        for pr in problems:
+        result = manifest.check(Path(directory))
+        for pr in result.problems:
             print(f"contact-filters: {pr}", file=sys.stderr)
-        print(
-            f"contact-filters: checked {n} reference files: "
-            f"{'all sound' if not problems else f'{len(problems)} problem(s)'}",
-            file=sys.stderr,
-        )
-        return 0 if not problems else 1
-    case_names = args.case or list(cases.CASES)
-    models = args.model or list(names(reference=True))
-    for m in models:
-        levels = args.level or list(cases.LEVELS.get(m, {}))
-        for case in case_names:
-            for lv in levels:
-                path = cases.generate(case, m, lv, directory=directory)
-                print(f"contact-filters: wrote {path}", file=sys.stderr)
+        print(f"contact-filters: {result.summary()}", file=sys.stderr)
+        return 0 if result.ok else 1
+    manifest.generate(
+        args.case,
+        args.model,
+        args.level,
+        directory=Path(directory),
+        comm="auto",
+        ranks_per_point=args.ranks_per_point,
+        restart=args.restart,
+        progress=not args.no_progress,
+        written=lambda p: print(f"contact-filters: wrote {p}", file=sys.stderr),
+    )
     return 0
