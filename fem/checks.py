@@ -65,7 +65,10 @@ def profile_inputs(scene: Scene, x, r, lateral, positions) -> Profile:
     ``x`` and ``r`` both None is a smooth surface (positions default to 0); otherwise x is
     a uniform ascending grid [m] with at least 20 samples per contact length 2a, r the
     roughness [m] (1-D, or 2-D with ``lateral``), and every position [m] lies at least
-    :data:`HALF_WINDOW` semi-lengths inside the ends (None: every such sample of x).
+    :data:`HALF_WINDOW` semi-lengths inside the ends (None: every such sample of x). The
+    roughness must be plausible for the scene and the lateral lines must bracket the
+    nominal contact width (:func:`filters._validate.roughness_scale`,
+    :func:`filters._validate.lateral_lines`).
     """
     a = scene.semi_length
     if x is None and r is None:
@@ -76,8 +79,12 @@ def profile_inputs(scene: Scene, x, r, lateral, positions) -> Profile:
     if x is None or r is None:
         raise ValueError("give both x [m] and r [m], or neither (smooth surface)")
     x, r, dx = v.profile(x, r, lateral=lateral)
+    v.roughness_scale(scene, r)
     if lateral is not None:
         lateral, _ = v.uniform_grid("lateral", lateral)
+        # plausible positions that bracket the nominal contact width [-b, b]: beyond the
+        # outermost line the surface would be held constant (fem._profile)
+        lateral = v.lateral_lines(scene, lateral, r.shape[1], several=True)
     v.sampling(dx, a)
     if positions is None:
         lo, hi = x[0] + HALF_WINDOW * a, x[-1] - HALF_WINDOW * a

@@ -77,7 +77,7 @@ from dolfinx.io import gmsh as dgmsh
 from mpi4py import MPI
 from petsc4py import PETSc
 
-from filters.errors import ContactEdgeError, ContactLostError, ConvergenceError
+from filters.errors import ContactEdgeError, ConvergenceError
 from filters.hertz import hertz_elliptical
 from filters.scene import Scene
 from meshes.block import TAGS, BlockLayout, MeshReport, build_flat_block, build_rough_block
@@ -217,6 +217,12 @@ class ContactResult:
         if name in ("newton_iterations", "residual"):
             return getattr(self.solver, name)
         raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+
+
+#: Largest equilibrium residual [in P0] a converged solve may leave: 1e3 times the SNES
+#: absolute floor (1e-9 P0, ``_build_snes``) and 1e-6 P0, the default load_rtol (the
+#: residuals measured at the defaults are 1e-15 to 1e-14 P0).
+RESIDUAL_BOUND = 1e-6
 
 
 def _default_petsc_options(method: str) -> dict:
@@ -456,6 +462,7 @@ class ContactModel:
         self._m_top = fem.form(pq * qq * ds)
 
     def _build_solvers(self, petsc_options: dict | None) -> None:
+        self._given_petsc_options = dict(petsc_options or {})  # as given, for messages
         self._tally = {"factorisations": 0, "rhs_solves": 0, "factor_nnz": 0}
         if self.method == "condensed":
             self._build_condensed(petsc_options)
@@ -731,6 +738,7 @@ class ContactModel:
                 iterations=snes.getKSP().getIterationNumber(),
                 residual=snes.getKSP().getResidualNorm(),
             )
+        self._check_residual(res, f"SNES ({self.method})", reason, its)
         self._tally["factorisations"] += its  # one reduced Jacobian per Newton step
         self._tally["rhs_solves"] += snes.getLinearSolveIterations()
         if its > 0 and snes.getKSP().getPC().getType() == "lu":
@@ -742,7 +750,27 @@ class ContactModel:
         """Recover the full field of a condensed solution (its residual [N]); else as is."""
         if self.method != "condensed":
             return residual
-        return self._condensed.recover(self._face, self._far_load)
+        res = self._condensed.recover(self._face, self._far_load)
+        self._check_residual(res, "condensed solve (MUMPS)", "equilibrium residual", 1)
+        return res
+
+    def _check_residual(self, residual: float, what: str, reason, iterations: int) -> None:
+        """Raise ConvergenceError when a solve "converged" with an equilibrium residual
+        above :data:`RESIDUAL_BOUND` P0 [N] (e.g. ``petsc_options`` loosening snes_atol,
+        snes_rtol or snes_stol, or a lossy factorisation: +18 % in force measured with
+        ``snes_atol=1e4``)."""
+        bound = RESIDUAL_BOUND * self.scene.load
+        if not residual <= bound:
+            raise ConvergenceError(
+                f"{what} stopped at a residual of {residual:.3g} N, above "
+                f"{RESIDUAL_BOUND:g} P0 = {bound:.3g} N (the force would be wrong by about "
+                f"that much): the petsc_options {self._given_petsc_options} loosen the solver's "
+                "tolerances (snes_atol, snes_rtol, snes_stol, or a lossy mat_mumps_* "
+                "setting); remove them",
+                reason=reason,
+                iterations=iterations,
+                residual=residual,
+            )
 
     def _contact_forces(self) -> np.ndarray:
         """Contact force on the block at each contact DOF, downward positive [N]."""
@@ -777,7 +805,9 @@ class ContactModel:
         xc = float(self.xc.value)
         sym = self.layout.symmetry
         s0 = comm.allreduce(float(f.sum()), op=MPI.SUM)
-        if s0 <= 0.0:
+        act = self._active()
+        touching = comm.allreduce(int(np.count_nonzero(act)), op=MPI.SUM)
+        if s0 <= 0.0 or touching == 0:  # no contact: exactly 0 N (not a solver residue)
             return {
                 "force": 0.0,
                 "a": 0.0,
@@ -793,7 +823,6 @@ class ContactModel:
         sy = 0.0 if sym != "full" else comm.allreduce(float((f * xyz[:, 1]).sum()), op=MPI.SUM)
         ybar = sy / s0
         syy = comm.allreduce(float((f * (xyz[:, 1] - ybar) ** 2).sum()), op=MPI.SUM)
-        act = self._active()
         big = 1e300
         xa, ya = xyz[act, 0], xyz[act, 1]
         xmin = comm.allreduce(float(xa.min()) if xa.size else big, op=MPI.MIN)
@@ -871,7 +900,11 @@ class ContactModel:
 
     # ------------------------------------------------------------------ solves
     def solve_approach(self, approach: float, position: float, *, far_load=None):
-        """Solve with the wheel at ``approach`` [m] and centre ``position`` [m]."""
+        """Solve with the wheel at ``approach`` [m] and centre ``position`` [m].
+
+        Where the wheel touches nothing at that approach the result's force is exactly
+        0 N (loss of contact; the contract of :mod:`filters.models`), not an error.
+        """
         t0, c0 = time.perf_counter(), time.process_time()
         rhs0 = self._rhs_count()
         self._set_position(position)
@@ -885,11 +918,9 @@ class ContactModel:
             its, lits, res = self._nonlinear_solve()
             newton, linear, solves = newton + its, linear + lits, solves + 1
             m = self._measure()
-            if m["force"] <= 0.0:
-                raise ContactLostError(
-                    f"no contact at approach {approach!r} m, position {position!r} m: "
-                    "raise the approach"
-                )
+            # Loss of contact (force 0: the wheel at this approach touches nothing) is an
+            # answer, not an error (filters.models): the far field then carries no load,
+            # and the next pass solves with it unloaded; still no contact there: F = 0 N.
             mismatch = abs(m["force"] - far_load)
             far_load = m["force"]
             if mismatch <= self.far_field_rtol * m["force"]:

@@ -75,7 +75,10 @@ class Options:
         Lagrange degree of the displacement, 1 or 2.
     petsc_options : dict or None
         Extra PETSc options (names without prefix): SNES/KSP ones for the SNES paths,
-        ``mat_mumps_*`` ones for the factorisation of the condensed path.
+        ``mat_mumps_*`` ones for the factorisation of the condensed path. Options that
+        stop a solve early (an equilibrium residual above 1e-6 P0 left, e.g. a loose
+        ``snes_atol``) raise :class:`filters.errors.ConvergenceError`
+        (:data:`fem.contact.RESIDUAL_BOUND`).
     far_field : {"boussinesq", "fixed"}
         Boussinesq displacements on the far faces (half-space), or fixed faces.
     comm : MPI communicator or None

@@ -397,7 +397,8 @@ def blocked_force(
 
     The arguments are those of :func:`equivalent_roughness`; the scene gives the nominal
     approach delta0 [m] (from the mean plane r = 0). The equivalent roughness of the
-    result is (F - P0) / K.
+    result is (F - P0) / K. Where the wheel held at delta0 touches nothing the force is
+    exactly 0 N (loss of contact, the contract of :mod:`filters.models`), not an error.
 
     Examples
     --------

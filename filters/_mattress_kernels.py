@@ -33,6 +33,9 @@ these directly; they take float64 arrays and floats and are ``@njit(cache=True)`
 ``window_indices(c, w, n) -> (first, last, clipped)``
     The samples 0 .. n-1 within ``w`` samples of the centre ``c`` (fractional), clipped
     to the profile, and whether the profile end clipped them.
+``touches_outside(r, c, jlo, jhi, dx, inv_2rm, delta, r_max) -> bool``
+    Whether a sample outside a window would touch the wheel (the window-end check of
+    the sweep covers every sample that could touch, not only the window's end samples).
 ``moving_force(xc, delta, grid, params, work) -> (F, edge)``
     The time-domain law of the mattress (:func:`filters.mattress.time_domain_law`,
     signature :data:`filters._time_domain.LAW_SIGNATURE`).
@@ -67,7 +70,14 @@ from numba import njit
 
 from ._time_domain import LAW_SIGNATURE
 
-__all__ = ["force_and_slope", "solve_load", "window_indices", "count_iterations", "moving_force"]
+__all__ = [
+    "force_and_slope",
+    "solve_load",
+    "window_indices",
+    "count_iterations",
+    "moving_force",
+    "touches_outside",
+]
 
 # reassoc lets LLVM vectorise the reductions; inputs are validated finite upstream.
 _FAST = {"reassoc", "nsz", "arcp", "contract"}
@@ -220,8 +230,45 @@ def window_indices(c, w, n):
 
 
 @njit(cache=True)
+def touches_outside(r, c, jlo, jhi, dx, inv_2rm, delta, r_max):
+    """True when a sample outside the window jlo .. jhi touches the wheel at ``delta``.
+
+    Sample j (offset x' = (j - c) dx from the wheel centre, ``c`` in samples) touches when
+    delta > x'^2 / (2 R_m) - r_j. As r_j <= ``r_max`` (the profile's largest roughness
+    [m]), only samples with x'^2 / (2 R_m) < delta + r_max can: those are scanned, on
+    both sides of the window up to the profile ends (``inv_2rm`` = 1 / (2 R_m) [1/m]).
+    """
+    lift = delta + r_max
+    if lift <= 0.0:
+        return False
+    reach = math.sqrt(lift / inv_2rm) / dx  # [samples]
+    lo = max(0, int(math.ceil(c - reach - _SNAP)))
+    hi = min(r.size - 1, int(math.floor(c + reach + _SNAP)))
+    for j in range(lo, jlo):
+        t = (j - c) * dx
+        if delta > t * t * inv_2rm - r[j]:
+            return True
+    for j in range(jhi + 1, hi + 1):
+        t = (j - c) * dx
+        if delta > t * t * inv_2rm - r[j]:
+            return True
+    return False
+
+
+@njit(cache=True)
 def sweep(
-    r, dx, centres, half_window, inv_2rm, k_dx, load, delta0, mode_load, delta_start, extents
+    r,
+    dx,
+    centres,
+    half_window,
+    inv_2rm,
+    k_dx,
+    load,
+    delta0,
+    mode_load,
+    delta_start,
+    extents,
+    r_max,
 ):
     """Solve Eq. 12 at every wheel-centre position of a sampled profile.
 
@@ -231,14 +278,16 @@ def sweep(
     ``load`` P0 [N] (load mode); ``delta0`` the imposed approach [m] (approach mode);
     ``mode_load`` True for constant load; ``delta_start`` first guess of the first
     position [m] (later positions start from the previous one's delta); ``extents``
-    whether to find the first/last contacting samples (costs a scan from both ends).
+    whether to find the first/last contacting samples (costs a scan from both ends);
+    ``r_max`` the largest roughness of the profile [m] (bounds the samples that can touch).
 
     The window of position c holds the samples j with |x_j - x_c| <= a' (clipped to
     the profile; ends within 1e-9 sample of a' are included). Returns per position:
     delta [m], force [N], iterations, first and last contacting sample index (-1 if
-    none or not asked for), flags (bit 1: an end sample of the window is in contact;
-    bit 2: the window was clipped by the profile end; bit 4: the Newton iteration cap
-    was hit).
+    none or not asked for), flags (bit 1: an end sample of the window is in contact,
+    or a sample outside the window would touch the wheel at the solved approach,
+    :func:`touches_outside`; bit 2: the window was clipped by the profile end and bit 1
+    is set; bit 4: the Newton iteration cap was hit).
     """
     npos = centres.size
     nr = r.size
@@ -280,11 +329,13 @@ def sweep(
             n, f = _fill_active_sums(rr, y[:m], sv, delta)
         force_out[p] = k_dx * f
         delta_out[p] = delta
+        if (n > 0.0 and (delta > sv[0] or delta > sv[m - 1])) or touches_outside(
+            r, c, jlo, jhi, dx, inv_2rm, delta, r_max
+        ):
+            flags[p] |= 1
+            if clipped:
+                flags[p] |= 2
         if n > 0.0:
-            if delta > sv[0] or delta > sv[m - 1]:
-                flags[p] |= 1
-                if clipped:
-                    flags[p] |= 2
             if extents:
                 i0 = 0
                 while not (delta > sv[i0]):

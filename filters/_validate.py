@@ -1,6 +1,29 @@
 """Input checks at the API boundary, shared by every model.
 
 Every check names the parameter, the value it got and the allowed range.
+
+Physical plausibility (README, Definitions: "Scene"; every model's parameters are SI)
+---------------------------------------------------------------------------------------
+Three bounds refuse values that no wheel/rail contact has, most often a unit mistake:
+
+- :data:`MAX_CONTACT_TO_RADIUS` (Hertz small-contact assumption, :func:`hertz_small`):
+  a/R <= 0.1 and b/R_t <= 0.1. Hertz theory (and every model here, which keeps the Hertz
+  a, delta0 and P0) treats each body as a half-space and the gap as the parabola
+  x^2/(2R): it needs the contact small against the radii (Johnson, *Contact Mechanics*,
+  section 4.1). At a/R = 0.1 the parabola differs from the circle by (a/R)^2/4 = 0.25 %
+  at the contact edge. The default scene has a/R = 0.012; steel wheels reach 0.1 only
+  near 33 MN.
+- :data:`MAX_ROUGHNESS_TO_RADIUS` (:func:`roughness_scale`): max |r| <= 0.02 min(R, R_t).
+  Roughness of height h touches the parabolic wheel (seed Eq. 4) out to x = sqrt(2 R h),
+  where the parabola departs from the circle by h/(2R) relative: 1 % at h = 0.02 R
+  (9.2 mm at R = 0.46 m, three times the seed's 3 mm dipped joint). Micrometres or
+  millimetres passed as metres exceed it by orders of magnitude.
+- :func:`lateral_lines`: every lateral position |y| <= sqrt(2 R_t r_max) with
+  r_max = 0.02 min(R, R_t) (0.2 R_t = 92 mm for equal radii of 0.46 m): beyond, the rail
+  crown falls away from the wheel by more than the largest plausible roughness, so no
+  line there can touch; lines in millimetres passed as metres exceed it. Line models
+  further need the line they use (the one nearest y = 0) under the nominal contact,
+  |y| <= b; models of several lines need them to bracket [-b, b].
 """
 
 from __future__ import annotations
@@ -17,6 +40,12 @@ MIN_SAMPLES_PER_CONTACT = 20
 
 #: Relative tolerance on the spacing of a "uniform" grid.
 UNIFORM_RTOL = 1e-6
+
+#: Largest Hertz semi-axis over its radius of curvature (module docstring).
+MAX_CONTACT_TO_RADIUS = 0.1
+
+#: Largest roughness |r| over the smaller radius min(R, R_t) (module docstring).
+MAX_ROUGHNESS_TO_RADIUS = 0.02
 
 
 def scene(value, name: str = "scene"):
@@ -77,6 +106,11 @@ def finite_array(name: str, value, *, ndim: int | None = 1) -> np.ndarray:
     """Return a float64 array after checking kind, dimension and finiteness."""
     if isinstance(value, str | bytes) or value is None:
         raise TypeError(f"{name} must be an array of numbers, got {type(value).__name__}")
+    if _is_complex(value):
+        raise TypeError(
+            f"{name} must be real: got complex values (pass the real part, e.g. "
+            f"np.real({name}), if that is what is meant)"
+        )
     try:
         arr = np.asarray(value, dtype=float)
     except (TypeError, ValueError) as exc:
@@ -90,6 +124,15 @@ def finite_array(name: str, value, *, ndim: int | None = 1) -> np.ndarray:
         i = int(np.flatnonzero(bad.ravel())[0])
         raise ValueError(f"{name} must be finite; element {i} is {arr.ravel()[i]!r}")
     return arr
+
+
+def _is_complex(value) -> bool:
+    """True when ``value`` (array_like) holds complex numbers (np.asarray(dtype=float)
+    would drop their imaginary part with only a warning)."""
+    try:
+        return bool(np.iscomplexobj(value))
+    except (TypeError, ValueError):  # ragged or odd input: the float conversion says why
+        return False
 
 
 def increasing(name: str, x: np.ndarray) -> np.ndarray:
@@ -186,3 +229,120 @@ def positions(positions, x: np.ndarray, half_window: float) -> np.ndarray:
             f"(the profile less a half window of {half_window:.4g} m at each end)"
         )
     return p
+
+
+def _unit_hint(value: float, limit: float) -> str:
+    """'; is it in micrometres?'-style hint when ``value`` [m] read in a smaller unit
+    would lie within ``limit`` [m]."""
+    for unit, scale in (("millimetres", 1e-3), ("micrometres", 1e-6), ("nanometres", 1e-9)):
+        if 0 < value * scale <= limit:
+            return f"; was it given in {unit}? (values are in metres: 1 um = 1e-6 m)"
+    return ""
+
+
+def hertz_small(hertz, wheel_radius: float, rail_radius: float, *, by_load: bool) -> None:
+    """Raise ValueError unless a/R and b/R_t are at most :data:`MAX_CONTACT_TO_RADIUS`.
+
+    ``hertz`` is the scene's :class:`filters.hertz.HertzSolution`, computed from the load
+    (``by_load``) or the approach. The Hertz small-contact assumption (module docstring);
+    the message gives the largest load or approach the radii allow (a and b scale as
+    P^(1/3), delta as P^(2/3)).
+    """
+    ra, rb = hertz.semi_length / wheel_radius, hertz.semi_width / rail_radius
+    ratio = max(ra, rb)
+    if ratio <= MAX_CONTACT_TO_RADIUS:
+        return
+    which = (
+        f"a = {hertz.semi_length:.4g} m against the wheel radius {wheel_radius:.4g} m"
+        if ra >= rb
+        else f"b = {hertz.semi_width:.4g} m against the rail radius {rail_radius:.4g} m"
+    )
+    shrink = MAX_CONTACT_TO_RADIUS / ratio
+    if by_load:
+        given = f"load = {hertz.load:.4g} N"
+        limit = f"load <= {hertz.load * shrink**3:.4g} N"
+    else:
+        given = f"approach = {hertz.approach:.4g} m"
+        limit = f"approach <= {hertz.approach * shrink**2:.4g} m"
+    raise ValueError(
+        f"{given} gives a Hertz contact too large for its radii: semi-axis {which} (ratio "
+        f"{ratio:.3g}); Hertz theory, and every model here, needs a/R and b/R_t <= "
+        f"{MAX_CONTACT_TO_RADIUS:g} (a small contact on half-spaces): {limit} for these "
+        "radii (load in N, approach and radii in m)"
+    )
+
+
+def roughness_bound(scene) -> float:
+    """Largest plausible |r| [m] for ``scene``: 0.02 min(R, R_t) (module docstring)."""
+    return MAX_ROUGHNESS_TO_RADIUS * min(scene.wheel_radius, scene.rail_radius)
+
+
+def roughness_scale(scene, r: np.ndarray, name: str = "r") -> np.ndarray:
+    """Return ``r`` after checking max |r| <= :func:`roughness_bound` (ValueError with a
+    hint on units otherwise)."""
+    bound = roughness_bound(scene)
+    peak = float(np.max(np.abs(r))) if r.size else 0.0
+    if peak > bound:
+        raise ValueError(
+            f"{name} must lie within +-{bound:.3g} m ({MAX_ROUGHNESS_TO_RADIUS:g} x the "
+            f"smaller radius {min(scene.wheel_radius, scene.rail_radius):.4g} m: beyond, "
+            f"the models' parabolic wheel departs from the circle by more than 1 % where "
+            f"the roughness touches), got max |{name}| = {peak:.4g} m" + _unit_hint(peak, bound)
+        )
+    return r
+
+
+def lateral_bound(scene) -> float:
+    """Largest plausible |y| [m] of a roughness line: sqrt(2 R_t r_max) (module docstring)."""
+    return math.sqrt(2.0 * scene.rail_radius * roughness_bound(scene))
+
+
+def lateral_lines(scene, lateral, n_lines: int, *, several: bool) -> np.ndarray:
+    """Check the lateral positions [m] of the columns of a 2-D roughness; return them.
+
+    Finite, one per column (``n_lines``), each within
+    :func:`lateral_bound` of the wheel centre (ValueError with a hint on units). With
+    ``several`` (a model of several lines) they must increase strictly and bracket the
+    nominal contact width
+    [-b, b] (:class:`~filters.errors.ContactEdgeError`); otherwise (a line model) the line
+    nearest y = 0, the one the model uses, must lie under the contact, |y| <= b
+    (ValueError).
+    """
+    from .errors import ContactEdgeError
+
+    lat = finite_array("lateral", np.atleast_1d(lateral))
+    if lat.size != n_lines:
+        raise ValueError(
+            f"lateral must have one entry per column of r (shape (len(x), len(lateral))): got "
+            f"{lat.size} positions for {n_lines} lines"
+        )
+    if several and lat.size > 1:
+        increasing("lateral", lat)
+    bound = lateral_bound(scene)
+    far = float(np.max(np.abs(lat)))
+    if far > bound:
+        raise ValueError(
+            f"lateral positions must lie within +-{bound:.3g} m of the wheel centre (beyond, "
+            f"the rail crown of radius {scene.rail_radius:.4g} m falls away from the wheel by "
+            f"more than the largest plausible roughness), got |y| = {far:.4g} m"
+            + _unit_hint(far, bound)
+        )
+    b = scene.semi_width
+    if several:
+        if lat[0] > -b * (1 - 1e-9) or lat[-1] < b * (1 - 1e-9):
+            raise ContactEdgeError(
+                f"the lateral lines span [{lat[0]:.4g}, {lat[-1]:.4g}] m but the nominal "
+                f"contact width is [-{b:.4g}, {b:.4g}] m (lateral positions are measured from "
+                "the wheel centre): measure lines across the whole running band, or use a "
+                "line model on the centre line"
+            )
+    else:
+        near = float(lat[int(np.argmin(np.abs(lat)))])
+        if abs(near) > b * (1 + 1e-9):
+            raise ValueError(
+                f"lateral: the line nearest the wheel centre, the one a line model uses, is "
+                f"at y = {near:.4g} m, outside the nominal contact |y| <= b = {b:.4g} m "
+                "(lateral positions are measured from the wheel centre): give a line under "
+                "the contact"
+            )
+    return lat

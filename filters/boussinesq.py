@@ -335,6 +335,7 @@ class _Problem:
             raise ValueError("give both x [m] and r [m] (or neither for a smooth rail)")
         else:
             self.x, self.r, self.dx = v.profile(x, r, lateral=lateral)
+            v.roughness_scale(scene, self.r)
             v.sampling(self.dx, a)
             if lateral is not None:
                 lat, _ = v.uniform_grid("lateral", lateral)
@@ -342,7 +343,8 @@ class _Problem:
                     raise ValueError(
                         f"lateral and r.shape[1] must agree, got {lat.size} and {self.r.shape[1]}"
                     )
-                self.lateral = lat
+                # plausible positions bracketing [-b, b] (the grid's own check needs more)
+                self.lateral = v.lateral_lines(scene, lat, lat.size, several=True)
             lam = _shortest_wavelength(self.r, self.dx, 1e-6 * scene.approach)
             hx = min(hx, lam / POINTS_PER_WAVELENGTH)
             if self.dx <= hx:
@@ -996,7 +998,8 @@ def blocked_force(
     Returns
     -------
     ndarray
-        F [N], one value per position (0 where the contact is lost).
+        F [N], one value per position, >= 0; exactly 0 where the contact is lost (the
+        contract of :mod:`filters.models`), not an error.
 
     References
     ----------

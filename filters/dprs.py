@@ -387,6 +387,7 @@ def solve(
     window = opts.window
     x, r, dx = v.profile(x, r, lateral=lateral)
     r2, lat = _check_lines(r, lateral)
+    v.roughness_scale(scene, r2)
     w = bed(scene)
     a, b = w.semi_length, w.semi_width
     v.sampling(dx, a)
@@ -397,13 +398,8 @@ def solve(
             f"2b = {2 * b:.4g} m; at least {v.MIN_SAMPLES_PER_CONTACT} are required "
             f"(lateral_step <= {2 * b / v.MIN_SAMPLES_PER_CONTACT:.4g} m)"
         )
-    if lat is not None and (lat[0] > -b * (1 - 1e-9) or lat[-1] < b * (1 - 1e-9)):
-        raise ContactEdgeError(
-            f"the lateral lines span [{lat[0]:.4g}, {lat[-1]:.4g}] m but the nominal contact "
-            f"width is [-{b:.4g}, {b:.4g}] m (lateral positions are measured from the wheel "
-            "centre): measure lines across the whole running band, or use a line model "
-            "(filters.mattress) on the centre line"
-        )
+    if lat is not None:  # plausible positions that bracket the nominal width [-b, b]
+        v.lateral_lines(scene, lat, lat.size, several=True)
     half = window * a
     if positions is None:
         pos = v.default_positions(x, half)
@@ -617,8 +613,8 @@ def blocked_force(
     Returns
     -------
     ndarray
-        F(x_c) [N], one per position; 0 where the roughness leaves the wheel out of
-        contact.
+        F(x_c) [N], one per position, >= 0; exactly 0 where the roughness leaves the
+        wheel out of contact (loss of contact, :mod:`filters.models`), not an error.
 
     Raises
     ------

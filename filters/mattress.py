@@ -202,11 +202,13 @@ def solve(
 
     Integration window (seed, after Eq. 12): the springs are the samples with
     |x_j - x_c| <= a' = ``window`` * a. If the first or last sample of a position's
-    window is in contact, the contact may extend beyond it: that position is solved
-    again with the window doubled, up to ``MAX_WINDOW`` (20) semi-lengths; if the
-    contact still reaches the window end, or the widened window would pass the profile
-    end, :class:`~filters.errors.ContactEdgeError` is raised. (Contact that is detached
-    from the window's end samples, e.g. a tall asperity beyond a', is not detected.)
+    window is in contact, or any sample beyond the window would touch the wheel at the
+    solved approach (every sample that could is checked: those with
+    x'^2 / (2 R_m) < delta + max r, e.g. a tall asperity beyond a' not connected to the
+    contact), the contact extends beyond the window: that position is solved again with
+    the window doubled, up to ``MAX_WINDOW`` (20) semi-lengths; if the contact still
+    reaches beyond the window, or the widened window would pass the profile end,
+    :class:`~filters.errors.ContactEdgeError` is raised.
 
     Parameters
     ----------
@@ -282,8 +284,9 @@ def _solve(scene, x, r, positions, lateral, mode, window, *, extents: bool) -> M
     centres = pos - x[0]
     load_mode = mode == "load"
 
+    r_max = float(r.max())
     delta, force, iters, first, last, flags = _k.sweep(
-        r, dx, centres, window * a, inv_2rm, k_dx, p0, d0, load_mode, d0, extents
+        r, dx, centres, window * a, inv_2rm, k_dx, p0, d0, load_mode, d0, extents, r_max
     )
     used = np.full(pos.size, window)
     factor = window
@@ -293,8 +296,8 @@ def _solve(scene, x, r, positions, lateral, mode, window, *, extents: bool) -> M
         if clipped.size or factor >= MAX_WINDOW:
             i = int(clipped[0] if clipped.size else edge[0])
             raise ContactEdgeError(
-                f"the contact at position x_c = {pos[i]:.6g} m reaches the end of the "
-                f"integration window (a' = {factor:g} a = {factor * a:.4g} m, widened from "
+                f"the contact at position x_c = {pos[i]:.6g} m reaches the end of (or beyond) "
+                f"the integration window (a' = {factor:g} a = {factor * a:.4g} m, widened from "
                 f"window = {window:g}{', clipped by the profile end' if flags[i] & 2 else ''}"
                 f"); pass a larger window (allowed up to 20) and keep positions at least "
                 f"window * a from the profile ends"
@@ -320,6 +323,7 @@ def _solve(scene, x, r, positions, lateral, mode, window, *, extents: bool) -> M
             load_mode,
             delta[edge[0]],
             extents,
+            r_max,
         )
         delta[edge], force[edge], iters[edge] = d2, f2, it2
         first[edge], last[edge], flags[edge] = fi2, la2, fl2
@@ -483,6 +487,7 @@ def time_domain_law(scene: Scene, x, r, *, half_window: float):
 
     scene = v.scene(scene)
     x, r, dx = v.profile(x, r)
+    v.roughness_scale(scene, r)
     half_window = v.positive("half_window", half_window)
     v.sampling(dx, scene.semi_length)
     par = parameters(scene)

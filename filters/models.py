@@ -25,20 +25,31 @@ in the time-domain interaction (:mod:`filters.interaction`; tag ``time_domain``)
 ``time_domain_law(scene, x, r, *, half_window) -> filters._time_domain.TimeDomainLaw``, the
 compiled force law F(x_c, delta) evaluated at every time step.
 
-Loss of contact (the blocked force where the roughness leaves the wheel at delta0 out of
-contact) is not yet the same for every model (issue 15 will unify it); today:
+Loss of contact: one behaviour for every model. A blocked force below zero is not a
+force: ``blocked_force`` returns exactly 0.0 N at every position where the wheel held
+at delta0 touches nothing, and never a negative force.
 
 ============  ==========================================================================
-window        F = P0 + K q, negative (tension) where q < -P0/K: the window allows tension
-remington     F = P0 + K q, negative as the window's (a linear filter)
-mattress      exactly 0 N
-dprs          exactly 0 N
-boussinesq    0 N (the conjugate gradient returns an empty contact)
-fem           :class:`~filters.errors.ContactLostError` (the condensed solver's active set
-              is empty)
+window        F = max(0, P0 + K q): where P0 + K q <= 0 the linear spring would pull,
+              so the contact is lost (the loss of contact of a linear filter)
+remington     F = max(0, P0 + K q), as the window's (a linear filter)
+mattress      exactly 0 N (no spring compressed)
+dprs          exactly 0 N (no spring compressed)
+boussinesq    exactly 0 N (the conjugate gradient returns an empty contact)
+fem           exactly 0 N (the contact solver's active set is empty; its far field is
+              then unloaded)
 ============  ==========================================================================
+
+``equivalent_roughness`` at constant load is defined wherever a contact that carries P0
+can be found within the model's integration window or grid; where it cannot, the model
+raises :class:`~filters.errors.ContactEdgeError` (the contact reaches the window's edge)
+or :class:`~filters.errors.ContactLostError` (no contact at all), never a number.
 
 ``validation/test_contract.py`` checks every registered model against this contract.
+Bad input raises before any work, naming the parameter: ValueError for a value out of
+its range (non-finite, unsorted or non-uniform grid, roughness or lateral positions not
+plausible for the scene, :mod:`filters._validate`), TypeError for the wrong kind
+(complex roughness included).
 
 The registry maps a model name to a :class:`ModelInfo`: the module path and the tags
 (fast, lines, reference, linear, cost) that validation, the report and the command line

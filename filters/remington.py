@@ -50,6 +50,12 @@ alpha = 1e-3, ka = 3.8317, where |H| ~ 1e-6); the tests check it against fine
 composite Simpson rules of Eq. (14) in psi and of its k_y form (1e-8, 1e-11). The cost
 per wavenumber grows like ka (sqrt(1 + alpha^2) - 1) / pi panels.
 
+Range of alpha: 0 < alpha <= 100 (:data:`MAX_ALPHA`), the range the quadrature is
+verified over; a call whose quadrature would need more than 1.5e8 Gauss nodes (about a
+minute; :data:`MAX_NODES_TOTAL`), or more than 4e6 for one wavenumber, is refused before
+any work (ValueError naming alpha), instead of running out of memory: at the default
+alpha = 0.1 a 2^20-sample profile needs 6.3e7.
+
 Remington's |H| is a magnitude (an energy weighting of the amplitude); it defines
 no phase. :func:`apply` therefore uses it as a zero-phase real gain: band levels
 of the output are exact, but beyond the first zero of J1 (ka > 3.83) the sign of
@@ -57,7 +63,9 @@ the response differs from a true disc average.
 
 The model is linear, so both questions reduce to the transfer function:
 q = the filtered roughness (q follows r at long wavelength, the README's Definitions), and the
-blocked force is F = P0 + K q.
+blocked force is F = max(0, P0 + K q): where P0 + K q <= 0 the linear spring would pull,
+so the wheel held at delta0 has lost contact and F = 0 exactly (the loss of contact of a
+linear filter, as the window's; :mod:`filters.models`).
 
 References
 ----------
@@ -76,11 +84,13 @@ from scipy import fft as sfft
 from scipy import special
 from scipy.interpolate import CubicSpline
 
+from . import _lines
 from . import _validate as v
 from .scene import Scene
 
 __all__ = [
     "DEFAULT_ALPHA",
+    "MAX_ALPHA",
     "Options",
     "transfer",
     "transfer_ka",
@@ -95,6 +105,11 @@ DEFAULT_ALPHA = 0.1
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(20)
 _MAX_DS = 0.5
 _MAX_NODES = 4_000_000  # nodes evaluated at once (memory ~ 100 MB of temporaries)
+#: Largest alpha: the quadrature is verified up to it (module notes, tests).
+MAX_ALPHA = 100.0
+#: Most Gauss nodes of one call (~ 2.4e6 nodes/s on one core: about a minute).
+MAX_NODES_TOTAL = 150_000_000
+_MAX_NODES_ONE = 4_000_000  # nodes of one wavenumber (its panels are built at once)
 
 
 def _acosh1p(e: np.ndarray) -> np.ndarray:
@@ -144,7 +159,31 @@ def _h2_chunk(z, n, c1, s_end, alpha) -> np.ndarray:
 
 
 def _check_alpha(alpha) -> float:
-    return v.positive("alpha", alpha)
+    a = v.positive("alpha", alpha)
+    if a > MAX_ALPHA:
+        raise ValueError(
+            f"alpha must be in (0, {MAX_ALPHA:g}] (the range the quadrature is verified over; "
+            f"its cost grows as ka alpha), got {a!r}"
+        )
+    return a
+
+
+def _check_budget(z: np.ndarray, alpha: float) -> None:
+    """Refuse, before any work, a quadrature of more than :data:`MAX_NODES_TOTAL` nodes
+    (or of more than ``_MAX_NODES`` for one wavenumber, which cannot be chunked)."""
+    c1 = alpha * alpha / (math.sqrt(1.0 + alpha * alpha) + 1.0)
+    per_s = math.ceil(math.asinh(alpha) / _MAX_DS) + 1
+    n_u = np.maximum(1.0, np.ceil(z * c1 / math.pi))
+    nodes = float(np.sum(n_u + per_s)) * _GL_X.size
+    worst = (float(n_u.max()) + per_s) * _GL_X.size
+    if nodes > MAX_NODES_TOTAL or worst > _MAX_NODES_ONE:
+        raise ValueError(
+            f"alpha = {alpha:g} with ka up to {float(z.max()):.4g} ({z.size} wavenumbers) "
+            f"needs {nodes:.3g} quadrature nodes of Eq. 14 (the cost grows as ka alpha); at "
+            f"most {MAX_NODES_TOTAL:.1e} in all and {_MAX_NODES_ONE:.0e} for one wavenumber: "
+            "lower alpha, or the largest ka (longer wavelengths, coarser sampling, a "
+            "shorter profile)"
+        )
 
 
 def transfer_ka(ka: ArrayLike, *, alpha: float = DEFAULT_ALPHA) -> np.ndarray:
@@ -155,7 +194,8 @@ def transfer_ka(ka: ArrayLike, *, alpha: float = DEFAULT_ALPHA) -> np.ndarray:
     ka : float or array_like
         k a = 2 pi a / lambda = pi f_ND (dimensionless), finite, >= 0 (ka = 0 gives 1).
     alpha : float
-        Lateral decorrelation parameter, > 0 (module notes; default 0.1, seed Fig. 3).
+        Lateral decorrelation parameter, 0 < alpha <= 100 (:data:`MAX_ALPHA`; module
+        notes; default 0.1, seed Fig. 3).
 
     Returns
     -------
@@ -184,6 +224,7 @@ def transfer_ka(ka: ArrayLike, *, alpha: float = DEFAULT_ALPHA) -> np.ndarray:
     h2 = np.ones(flat.size)
     pos = flat > 0
     if pos.any():
+        _check_budget(flat[pos], alpha)
         h2[pos] = _h2(flat[pos], alpha)
     return np.sqrt(h2).reshape(z.shape)
 
@@ -199,7 +240,8 @@ def transfer(scene: Scene, wavelength: ArrayLike, *, alpha: float = DEFAULT_ALPH
     wavelength : float or array_like
         Roughness wavelength lambda [m], finite, > 0.
     alpha : float
-        Lateral decorrelation parameter, > 0 (module notes; default 0.1, seed Fig. 3).
+        Lateral decorrelation parameter, 0 < alpha <= 100 (:data:`MAX_ALPHA`; module
+        notes; default 0.1, seed Fig. 3).
 
     Returns
     -------
@@ -283,7 +325,8 @@ def apply(
         Roughness [m], finite; 1-D (``len(x)``) or 2-D (``len(x), n_lines``), each
         column filtered independently.
     alpha : float
-        Lateral decorrelation parameter, > 0 (default 0.1, seed Fig. 3).
+        Lateral decorrelation parameter, 0 < alpha <= 100 (:data:`MAX_ALPHA`; default
+        0.1, seed Fig. 3).
     extension : {"edge", "zero", "periodic"}
         How the profile is continued beyond its ends (see above).
 
@@ -309,13 +352,14 @@ def apply(
     >>> s = Scene(wheel_radius=0.46, load=50e3)
     >>> lam = 40 * s.semi_length
     >>> x = np.arange(8000) * lam / 800                      # 10 periods, 800 samples each
-    >>> q = apply(s, x, np.cos(2 * np.pi * x / lam), extension="periodic")
-    >>> round(float(q[0]), 6) == round(float(transfer(s, lam)), 6)
+    >>> q = apply(s, x, 1e-5 * np.cos(2 * np.pi * x / lam), extension="periodic")
+    >>> round(float(q[0]) / 1e-5, 6) == round(float(transfer(s, lam)), 6)
     True
     """
     scene = v.scene(scene)
     alpha = _check_alpha(alpha)
     x, r, dx = _check_r(x, r)
+    v.roughness_scale(scene, r)
     extension = _check_extension(extension)
     a = scene.semi_length
     v.sampling(dx, a)
@@ -357,7 +401,8 @@ class Options:
     Attributes
     ----------
     alpha : float, default 0.1
-        Lateral decorrelation parameter, > 0 (:data:`DEFAULT_ALPHA`, seed Fig. 3).
+        Lateral decorrelation parameter, 0 < alpha <= 100 (:data:`DEFAULT_ALPHA`, seed
+        Fig. 3; :data:`MAX_ALPHA`).
     extension : {"edge", "zero", "periodic"}, default "edge"
         How the profile is continued beyond its ends (:func:`apply`).
 
@@ -375,19 +420,16 @@ class Options:
         _check_extension(self.extension)
 
 
-def _line(r: np.ndarray, lateral) -> np.ndarray:
+def _line(scene: Scene, r: np.ndarray, lateral) -> np.ndarray:
     if lateral is None:
         if r.ndim != 1:
             raise ValueError(
                 f"r must be 1-D for line roughness (got shape {r.shape}); pass lateral=..."
             )
         return r
-    y = v.finite_array("lateral", np.atleast_1d(np.asarray(lateral, dtype=float)))
-    if r.ndim != 2 or r.shape[1] != y.size:
-        raise ValueError(
-            f"r must be 2-D (len(x), len(lateral)) = (..., {y.size}), got shape {r.shape}"
-        )
-    return r[:, int(np.argmin(np.abs(y)))]
+    if r.ndim != 2:
+        raise ValueError(f"r must be 2-D (len(x), len(lateral)), got shape {r.shape}")
+    return _lines.centre_line(scene, r, lateral)
 
 
 def equivalent_roughness(
@@ -424,7 +466,8 @@ def equivalent_roughness(
         line model with alpha standing for the lateral decorrelation, so the line
         nearest y = 0 is used (filters.models convention).
     alpha : float
-        Lateral decorrelation parameter, > 0 (default 0.1, seed Fig. 3).
+        Lateral decorrelation parameter, 0 < alpha <= 100 (:data:`MAX_ALPHA`; default
+        0.1, seed Fig. 3).
     extension : {"edge", "zero", "periodic"}
         How the profile is continued beyond its ends (see :func:`apply`); positions
         within a few contact lengths of the ends depend on it.
@@ -450,7 +493,7 @@ def equivalent_roughness(
     scene = v.scene(scene)
     alpha = _check_alpha(alpha)
     x, r_all, dx = _check_r(x, r)
-    line = _line(r_all, lateral)
+    line = v.roughness_scale(scene, _line(scene, r_all, lateral))
     a = scene.semi_length
     v.sampling(dx, a)
     if positions is None:
@@ -484,8 +527,10 @@ def blocked_force(
 ) -> np.ndarray:
     """Blocked force F(x_c) [N] at the nominal approach from Remington's filter.
 
-    The model is linear: ``F = P0 + K q`` with q from :func:`equivalent_roughness`
-    and K = 3 P0 / (2 delta0) the linearised Hertz stiffness.
+    The model is linear: ``F = max(0, P0 + K q)`` with q from
+    :func:`equivalent_roughness` and K = 3 P0 / (2 delta0) the linearised Hertz stiffness
+    (:func:`filters._lines.linear_force`): exactly 0 N where P0 + K q <= 0, the loss of
+    contact of a linear filter (:mod:`filters.models`).
 
     Parameters
     ----------
@@ -495,8 +540,7 @@ def blocked_force(
     Returns
     -------
     ndarray
-        F [N] at each position; negative (tension) where q < -P0/K, as the window's: a
-        linear filter does not lose contact.
+        F [N] at each position, >= 0: exactly 0 where q <= -P0/K (loss of contact).
 
     References
     ----------
@@ -515,4 +559,4 @@ def blocked_force(
     q = equivalent_roughness(
         scene, x, r, positions=positions, lateral=lateral, alpha=alpha, extension=extension
     )
-    return scene.load + scene.stiffness * q
+    return _lines.linear_force(scene, q)

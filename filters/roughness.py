@@ -446,6 +446,9 @@ def _suggest_unit(raw: float, typical: float, lo: float, hi: float) -> str:
 
 
 _NUMBER = re.compile(r"^[+-]?(\d+([.,]\d*)?|[.,]\d+)([eE][+-]?\d+)?$")
+#: Non-finite number tokens: a data row holding one is data (refused as non-finite), not
+#: a header line.
+_NONFINITE = re.compile(r"^[+-]?(nan|inf|infinity)$", re.IGNORECASE)
 
 
 def _split(line: str, delimiter: str | None) -> list[str]:
@@ -504,7 +507,7 @@ def _parse_table(
         dec = decimal
         if dec is None:
             dec = "," if guess in (";", "\t", None) and any("," in f for f in fields) else "."
-        numeric = all(_NUMBER.match(f) for f in fields if f) and any(fields)
+        numeric = all(_NUMBER.match(f) or _NONFINITE.match(f) for f in fields if f) and any(fields)
         if dec == "." and any("," in f for f in fields):
             numeric = False
         if not numeric:
@@ -517,6 +520,12 @@ def _parse_table(
             continue
         if not rows:
             delim, decimal = guess, dec
+        bad = next((f for f in fields if _NONFINITE.match(f)), None)
+        if bad is not None:
+            raise ValueError(
+                f"{os.fspath(path)}, line {lineno}: non-finite value {bad!r} in the data "
+                f"(every sample must be a finite number): {raw!r}"
+            )
         rows.append(fields)
     if not rows:
         raise ValueError(f"{os.fspath(path)}: no rows of numbers found")

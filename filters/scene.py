@@ -40,6 +40,14 @@ class Scene:
     approach : float or None
         Nominal approach delta0 [m], > 0.
 
+    Raises
+    ------
+    TypeError, ValueError
+        A value of the wrong kind or out of its range (the message names it); also a
+        load or approach whose Hertz contact is not small against the radii, a/R or
+        b/R_t > 0.1 (the Hertz small-contact assumption; :mod:`filters._validate`), e.g.
+        ``load=1e12`` (a = 1.44 m on a 0.46 m wheel).
+
     Attributes
     ----------
     semi_length : float
@@ -107,6 +115,7 @@ class Scene:
             load=self.load,
             approach=self.approach,
         )
+        v.hertz_small(h, self.wheel_radius, self.rail_radius, by_load=self.load is not None)
         object.__setattr__(self, "_hertz", h)
         object.__setattr__(self, "load", h.load)
         object.__setattr__(self, "approach", h.approach)

@@ -7,7 +7,10 @@ contact length 2a centred on the wheel: the equivalent roughness is
 
 a convolution with a rectangular window of length 2a, whose transfer function is
 seed Eq. 13, G = sin(pi f_ND) / (pi f_ND) with f_ND = 2a / lambda. The blocked force
-is the mean deflection times the linearised contact stiffness, F = P0 + K q.
+is the mean deflection times the linearised contact stiffness, F = P0 + K q, where that
+is positive: where P0 + K q <= 0 the linear spring would pull on the rail, which a
+contact cannot, so the wheel held at delta0 has lost contact and F = 0 exactly
+(F = max(0, P0 + K q), the loss of contact of a linear filter; :mod:`filters.models`).
 
 Sign (README, Definitions): q follows r at long wavelengths (the seed stores delta - delta0;
 we store q = delta0 - delta). For an elliptical contact (rail radius differing from
@@ -166,10 +169,13 @@ def equivalent_roughness(scene: Scene, x, r, *, positions=None, lateral=None) ->
 
 
 def blocked_force(scene: Scene, x, r, *, positions=None, lateral=None) -> np.ndarray:
-    """Blocked force of the window: F = P0 + K q (seed 3.1).
+    """Blocked force of the window: F = max(0, P0 + K q) (seed 3.1).
 
     The mean deflection q over the nominal contact times the linearised contact
-    stiffness K = 3 P0 / (2 delta0), added to the nominal load P0.
+    stiffness K = 3 P0 / (2 delta0), added to the nominal load P0; where that is not
+    positive the linear spring would pull (tension), i.e. the wheel held at delta0 has
+    lost contact, and the force is exactly 0 N (the loss of contact of a linear filter,
+    the contract of :mod:`filters.models`).
 
     Parameters
     ----------
@@ -181,8 +187,8 @@ def blocked_force(scene: Scene, x, r, *, positions=None, lateral=None) -> np.nda
     Returns
     -------
     ndarray
-        Total contact force F(x_c) [N]; it may be negative where the roughness is deep
-        (the window allows tension, seed 3.1).
+        Total contact force F(x_c) [N], >= 0: exactly 0 where P0 + K q <= 0 (loss of
+        contact; q < -P0/K = -2 delta0/3).
 
     References
     ----------
@@ -199,9 +205,14 @@ def blocked_force(scene: Scene, x, r, *, positions=None, lateral=None) -> np.nda
     >>> F = blocked_force(s, x, np.full(x.size, 1e-6), positions=[0.025])
     >>> bool(abs(F[0] - (s.load + s.stiffness * 1e-6)) < 1e-6)
     True
+
+    A rail 0.1 mm below the nominal contact loses the wheel:
+
+    >>> blocked_force(s, x, np.full(x.size, -1e-4), positions=[0.025]).tolist()
+    [0.0]
     """
     q = equivalent_roughness(scene, x, r, positions=positions, lateral=lateral)
-    return scene.load + scene.stiffness * q
+    return _lines.linear_force(scene, q)
 
 
 def time_domain_law(scene: Scene, x, r, *, half_window: float):
@@ -244,6 +255,7 @@ def time_domain_law(scene: Scene, x, r, *, half_window: float):
 
     scene = v.scene(scene)
     x, r, dx = v.profile(x, r)
+    v.roughness_scale(scene, r)
     half_window = v.positive("half_window", half_window)
     params = [dx, scene.load / scene.approach**1.5, half_window, scene.semi_length, scene.approach]
     return TimeDomainLaw(

@@ -24,7 +24,6 @@ import pytest
 from numpy.testing import assert_allclose
 
 from filters import Scene, models
-from filters.errors import ContactLostError
 
 SCENE = Scene(wheel_radius=0.46, load=50e3)
 A = SCENE.semi_length
@@ -53,11 +52,6 @@ class Contract:
         Expected (F(h) - F(0)) / (K h): 1 for a model that keeps the Hertz stiffness K.
     slope_rtol : float
         Relative tolerance on it.
-    lost : {"tension", "zero", "residue", "raises"}
-        Blocked force with the rail lowered by 2 delta0 below the wheel (no contact
-        anywhere at delta0): "tension" F = P0 - 2 K delta0 = -2 P0 exactly (a linear
-        model allows tension), "zero" exactly 0 N, "residue" |F| <= 1e-9 P0 (a
-        numerical residue, not an error), "raises" ContactLostError.
     options : dict
         Keyword options of the contract runs.
     """
@@ -67,40 +61,38 @@ class Contract:
     lift: float
     slope: float
     slope_rtol: float
-    lost: str
     options: dict = dataclasses.field(default_factory=dict)
 
 
-#: Contract numbers per registered model. Loss of contact is not yet the same for every
-#: model (issue 15 will unify it); "lost" records today's behaviour.
+#: Contract numbers per registered model (loss of contact is one behaviour for all of
+#: them, filters.models: exactly 0 N; tested below without a per-model entry).
 CONTRACT: dict[str, Contract] = {
     # Linear, q = mean of r over 2a: exact on constant roughness (rounding only); F = P0 + K q.
-    "window": Contract(1e-15, 1e-15, 1e-3, 1.0, 1e-12, "tension"),
+    "window": Contract(1e-15, 1e-15, 1e-3, 1.0, 1e-12),
     # Linear filter |H|(k) with |H(0)| = 1: exact on constant roughness; F = P0 + K q.
-    "remington": Contract(1e-15, 1e-15, 1e-3, 1.0, 1e-12, "tension"),
+    "remington": Contract(1e-15, 1e-15, 1e-3, 1.0, 1e-12),
     # Sampled Eq. 12: the smooth approach and load differ from delta0, P0 by a relative
     # O((dx/a)^2) (module docstring; 4.1e-4 and 6.3e-4 measured at dx = a/20: bound
     # (dx/a)^2 / 2 = 1.25e-3). The sampled force is piecewise linear, slope k dx N with N
     # the springs in contact, 2a/dx +- 1: |slope/K - 1| <= dx/(2a) = 0.025, plus the
     # approach offset's share (2e-4); h = 1e-3 delta0 stays on one linear piece.
-    "mattress": Contract(1.25e-3, 1.25e-3, 1e-3, 1.0, 0.026, "zero"),
+    "mattress": Contract(1.25e-3, 1.25e-3, 1e-3, 1.0, 0.026),
     # 3-D Winkler bed matched to P0, delta0, a, b: a few parts in 1e4 of sampling offset
     # (module docstring; 7.8e-5 and 1.6e-4 measured; bound 1e-3). Its linearised
     # stiffness is 2 P0/delta0 = (4/3) K by construction (module docstring); the springs
     # inside the sampled ellipse differ in number from pi a b/(dx dy) by far less than
     # its perimeter in samples (3e-4 measured); 1 % keeps 4/3 apart from 1 by 30 tolerances.
-    "dprs": Contract(1e-3, 1e-3, 1e-3, 4.0 / 3.0, 1e-2, "zero"),
+    "dprs": Contract(1e-3, 1e-3, 1e-3, 4.0 / 3.0, 1e-2),
     # Pixelated half-space at resolution 32: load errs by 0.06/res^2 = 5.9e-5 and the
     # approach by 2/3 of that (module docstring; bound 1e-4). The stiffness of a
     # pixelated contact moves with the cells on its edge: one ring of cells, 1/res = 3.1 %
     # (9e-4 measured); h = 1e-3 delta0 adds a second-order 2.5e-4.
-    "boussinesq": Contract(1e-4, 1e-4, 1e-3, 1.0, 1.0 / 32.0, "zero"),
+    "boussinesq": Contract(1e-4, 1e-4, 1e-3, 1.0, 1.0 / 32.0),
     # Coarse FE (resolution 2): measured 3.5e-3 delta0 in q and 5.1e-3 in F on the smooth
     # rail (the stored coarse references are finer); bound 1 %. With two elements per a
     # a node entering contact steps the slope, so the lift is 5 % delta0 (its second-order
-    # term h/(4 delta0) = 1.25 %); measured slope 1.033, bound 5 %. Lost contact: the
-    # condensed solver (the default) finds an empty active set and raises ContactLostError.
-    "fem": Contract(1e-2, 1e-2, 5e-2, 1.0, 5e-2, "raises", {"resolution": 2.0, "progress": False}),
+    # term h/(4 delta0) = 1.25 %); measured slope 1.033, bound 5 %.
+    "fem": Contract(1e-2, 1e-2, 5e-2, 1.0, 5e-2, {"resolution": 2.0, "progress": False}),
 }
 
 
@@ -262,23 +254,36 @@ def test_zero_load_cannot_reach_a_model():
 
 
 @pytest.mark.parametrize("name", ALL)
-def test_loss_of_contact_behaves_as_documented(name):
-    """With the rail 2 delta0 below the wheel held at delta0 (no contact anywhere) the
-    blocked force shall be what the model documents today (CONTRACT: lost; the models'
-    docstrings and filters.models say the same)."""
+def test_loss_of_contact_gives_exactly_zero_force(name):
+    """With the rail 2 delta0 below the wheel held at delta0 (no contact anywhere; a
+    linear filter's P0 + K q = -2 P0) the blocked force shall be exactly 0.0 N for every
+    model (filters.models: a blocked force below zero is not a force), at a position on
+    the grid and one between samples; and where only part of the profile drops away the
+    force there is 0 while it stays positive where the wheel still touches."""
     mod, c = models.get_model(name), contract(name)
     r = np.full(X.size, -2.0 * D0)
-    call = dict(positions=[0.0], **c.options)
-    if c.lost == "raises":
-        with pytest.raises(ContactLostError):
-            mod.blocked_force(SCENE, X, r, **call)
-        return
-    f = float(mod.blocked_force(SCENE, X, r, **call)[0])
-    if c.lost == "tension":
-        assert_allclose(f, P0 - 2.0 * K * D0, rtol=1e-12, atol=0)
-        assert f < 0
-    elif c.lost == "zero":
-        assert f == 0.0
-    else:
-        assert c.lost == "residue", c.lost
-        assert abs(f) <= 1e-9 * P0, f
+    f = np.asarray(mod.blocked_force(SCENE, X, r, positions=[0.0, DX / 3], **c.options))
+    assert f.tolist() == [0.0, 0.0], f
+    assert not np.signbit(f).any(), "a loss of contact is +0.0 N, not -0.0"
+    # a step down by 2 delta0 for x > 6 a: contact at -8 a, none at +8 a
+    step = np.where(X > 6 * A, -2.0 * D0, 0.0)
+    f = np.asarray(mod.blocked_force(SCENE, X, step, positions=[-8 * A, 8 * A], **c.options))
+    assert f[1] == 0.0 and f[0] > 0.5 * P0, f / P0
+
+
+@pytest.mark.parametrize("name", [n for n in models.MODELS if not _marks(n)])
+def test_blocked_force_is_never_negative(name):
+    """On a deep cosine (amplitude 1.5 delta0, wavelength 6a: the linear filters' P0 + K q
+    goes below zero over the troughs) the blocked force shall be >= 0 everywhere, and
+    exactly 0 where a linear filter's P0 + K q <= 0 (the FE, whose sweep would cost
+    minutes, is held to the uniform drop above)."""
+    mod, c = models.get_model(name), contract(name)
+    r = 1.5 * D0 * np.cos(2 * np.pi * X / (6 * A))
+    pos = X[(X > -6 * A) & (X < 6 * A)][::7]
+    f = np.asarray(mod.blocked_force(SCENE, X, r, positions=pos, **c.options))
+    assert np.all(f >= 0.0), f.min()
+    if models.info(name).linear:
+        q = mod.equivalent_roughness(SCENE, X, r, positions=pos, **c.options)
+        lost = P0 + K * q <= 0
+        assert lost.any() and np.all(f[lost] == 0.0)
+        assert_allclose(f[~lost], (P0 + K * q)[~lost], rtol=1e-12, atol=0)

@@ -119,6 +119,19 @@ def test_forced_non_convergence_raises():
     assert err.reason is not None and err.iterations is not None and err.residual is not None
 
 
+@pytest.mark.parametrize("method", ["active-set", "penalty"])
+def test_loose_petsc_tolerances_are_detected(method):
+    """petsc_options that let the SNES stop early (snes_atol = 1e4 N: +18 % in force on a
+    smooth rail before, with a converged reason) shall raise ConvergenceError naming
+    petsc_options and the residual left, rather than return the loose force; the default
+    options leave a residual far below the 1e-6 P0 bound."""
+    with pytest.raises(ConvergenceError, match="petsc_options") as info:
+        fem.solve(SCENE, resolution=2, method=method, petsc_options={"snes_atol": 1e4})
+    assert info.value.residual > 1e-6 * SCENE.load
+    ok = fem.solve(SCENE, resolution=2, method=method)
+    assert ok.solver.residual < 1e-9 * SCENE.load
+
+
 def test_contact_reaching_zone_edge_raises():
     """A refined zone narrower than the contact shall raise ContactEdgeError with the remedy."""
     from fem.contact import ContactModel

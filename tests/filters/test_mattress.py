@@ -391,3 +391,26 @@ def test_time_domain_law_flags_the_window_end_and_checks_sampling():
     assert law.kernel(0.03, 2 * D0, law.grid, law.params, work)[1] == 1
     with pytest.raises(ResolutionError):
         mattress.time_domain_law(SCENE, grid(100, 1e-3), np.zeros(100), half_window=0.02)
+
+
+@pytest.mark.parametrize("mode", ["approach", "load"])
+def test_detached_asperity_beyond_the_window_is_found(mode):
+    """A tall asperity beyond the integration window, not connected to the contact (one
+    sample at 3a, 10 delta0 high: it reaches the wheel, whose gap there is 9 delta0 - delta)
+    shall be found and the window widened over it, so that force and q are those of Eq. 12
+    summed over the whole profile (brute force, rectangle rule over +-12 a)."""
+    k = mattress.parameters(SCENE).stiffness
+    rm = mattress.parameters(SCENE).radius
+    x = np.arange(-600, 601) * A_SEMI / 40
+    r = np.zeros(x.size)
+    r[np.argmin(np.abs(x - 3 * A_SEMI))] = 10 * D0
+    res = mattress.solve(SCENE, x, r, positions=[0.0], mode=mode)
+    assert res.window[0] > 3.0
+    whole = dict(radius_m=rm, k=k, half_window=12 * A_SEMI)
+    if mode == "approach":
+        ref = brute_force(x, r, 0.0, approach=D0, **whole)
+        assert ref > 1.03 * brute_force(x, np.zeros(x.size), 0.0, approach=D0, **whole)
+        assert_allclose(res.force[0], ref, rtol=1e-12, atol=0, err_msg="F with the asperity")
+    else:
+        ref = brute_force(x, r, 0.0, load=SCENE.load, **whole)
+        assert_allclose(D0 - res.approach[0], D0 - ref, rtol=0, atol=1e-6 * D0, err_msg="q")

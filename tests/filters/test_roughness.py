@@ -320,7 +320,14 @@ def test_reader_bad_input(tmp_path):
     with pytest.raises(ValueError, match="no rows of numbers"):
         roughness.read_profile(empty, distance_unit="mm", displacement_unit="um")
     path.write_text("0 1\n1 nan\n2 3\n")
-    with pytest.raises(ValueError, match="not a row of numbers"):
+    with pytest.raises(ValueError, match="line 2: non-finite value 'nan'"):
+        roughness.read_profile(path, distance_unit="mm", displacement_unit="um")
+    # a first data row holding nan is data (refused), not a header line to drop
+    path.write_text("x y\n0 NaN\n1 1\n2 3\n")
+    with pytest.raises(ValueError, match="line 2: non-finite value 'NaN'"):
+        roughness.read_profile(path, distance_unit="mm", displacement_unit="um")
+    path.write_text("0 -inf\n1 1\n2 3\n")
+    with pytest.raises(ValueError, match="line 1: non-finite value '-inf'"):
         roughness.read_profile(path, distance_unit="mm", displacement_unit="um")
     path.write_text("0 1\n1\n2 3\n")
     with pytest.raises(ValueError, match="has 1 columns"):
