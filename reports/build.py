@@ -87,6 +87,7 @@ def build(
     progress: bool = True,
     directory: Path | None = None,
     fields_dir: Path | None = None,
+    failed: list[str] | None = None,
 ) -> Path:
     """Build the report page and its figures; return the path of the page.
 
@@ -105,6 +106,9 @@ def build(
         Stored reference data; None: ``validation/reference/``.
     fields_dir : path or None
         Stored render fields; None: ``validation/reference/fields/``.
+    failed : list or None
+        Receives one line per section that could not be drawn (an exception; the page
+        shows it as failed), so that a caller can report them and exit non-zero.
 
     Returns
     -------
@@ -142,6 +146,8 @@ def build(
             blocks = make(ctx)
         except Exception as exc:  # noqa: BLE001 - a section that fails must not stop the page
             ctx.notes.append(f"section {sid}: {type(exc).__name__}: {exc}")
+            if failed is not None:
+                failed.append(f"section {sid}: {type(exc).__name__}: {exc}")
             blocks = [_sections.failed(f"Section {sid}", exc)]
         done.append({"id": sid, "title": title, "blocks": blocks})
     stamp = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())

@@ -67,20 +67,36 @@ _REPORT_DESCRIPTION = (
 
 def build_parser(prog: str = "contact-filters report") -> argparse.ArgumentParser:
     """The ``report`` sub-command's argument parser."""
-    p = argparse.ArgumentParser(prog=prog, description=_REPORT_DESCRIPTION)
+    from filters._cli import Parser
+
+    p = Parser(prog=prog, description=_REPORT_DESCRIPTION)
     _add_report_arguments(p)
     return p
 
 
 def _cmd_report(args: argparse.Namespace) -> int:
+    from filters._cli import OptionError, check_output_dir
     from reports.build import build
 
-    try:
-        page = build(args.out, refresh=args.refresh, progress=not args.quiet)
-    except (ValueError, OSError) as exc:
-        print(f"contact-filters report: error: {exc}", file=sys.stderr)
-        return 2
+    out = Path(args.out)
+    if out.suffix.lower() not in (".html", ".htm"):
+        raise OptionError(f"--out must be an .html file path, got {str(out)!r}")
+    if out.is_dir():
+        raise OptionError(f"--out {str(out)!r}: is a folder; give the page's .html path")
+    check_output_dir("--out", out.parent)
+    failed: list[str] = []
+    page = build(out, refresh=args.refresh, progress=not args.quiet, failed=failed)
     print(page)
+    status = 0
+    if failed:
+        print(
+            f"contact-filters report: {len(failed)} section(s) could not be drawn (shown as "
+            "failed on the page):",
+            file=sys.stderr,
+        )
+        for line in failed:
+            print(f"  {line}", file=sys.stderr)
+        status = 1
     if args.check:
         from reports.browser import check_page
 
@@ -95,29 +111,38 @@ def _cmd_report(args: argparse.Namespace) -> int:
         )
         for msg in [*res.broken_images, *res.console_errors]:
             print("  " + msg, file=sys.stderr)
-        return 0 if res.ok else 1
-    return 0
+        return status if res.ok else 1
+    return status
 
 
 def cli_main(argv: Sequence[str] | None = None) -> int:
-    """Run ``contact-filters report``; returns the exit status."""
-    return _cmd_report(build_parser().parse_args(argv))
+    """Run ``contact-filters report``; returns the exit status (1 when a section could
+    not be drawn, 2 on a bad option)."""
+    from filters._cli import run_guarded
+
+    try:
+        args = build_parser().parse_args(argv)
+    except SystemExit as exc:
+        return exc.code if isinstance(exc.code, int) else 0
+    return run_guarded(_cmd_report, args)
 
 
 def _cmd_demo(args: argparse.Namespace) -> int:
+    from filters._cli import StagedOutput
     from filters.cli import scene_from_args
 
     from .demo import run_demo
 
     scene = scene_from_args(args)
     t0 = time.perf_counter()
-    written = run_demo(args.out, models=args.models, scene=scene)
+    with StagedOutput("--out", args.out) as staged:
+        written = run_demo(staged.dir, models=args.models, scene=scene)
     print(
         f"contact-filters: demo finished in {time.perf_counter() - t0:.1f} s; wrote:",
         file=sys.stderr,
     )
     for pth in written:
-        print(f"  {pth}", file=sys.stderr)
+        print(f"  {staged.final(pth)}", file=sys.stderr)
     return 0
 
 
@@ -148,7 +173,7 @@ def register(subparsers) -> None:
         description=_REPORT_DESCRIPTION,
     )
     _add_report_arguments(r)
-    r.set_defaults(_run=_cmd_report)
+    r.set_defaults(_run=guarded(_cmd_report))
 
 
 def _close(fig) -> None:
@@ -179,8 +204,9 @@ def build_app_parser() -> argparse.ArgumentParser:
     """The ``contact-filters`` parser: every layer's commands (module docstring)."""
     import filters.cli
     import validation.cli
+    from filters._cli import Parser, add_debug
 
-    p = argparse.ArgumentParser(
+    p = Parser(
         prog="contact-filters",
         description=(
             "Wheel/rail contact filters for rolling-noise prediction: equivalent roughness at "
@@ -199,13 +225,28 @@ def build_app_parser() -> argparse.ArgumentParser:
     )
     validation.cli.register(sub)
     register(sub)
+    add_debug(p, top=True)
     return p
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point of ``contact-filters``; returns the process exit code."""
-    args = build_app_parser().parse_args(list(sys.argv[1:] if argv is None else argv))
-    return args._run(args)
+    """Entry point of ``contact-filters``; returns the process exit code.
+
+    0 on success; 2 on a user error (a bad option, a value out of range, a file that
+    cannot be read or written: one line on stderr naming the option); 1 on a solver that
+    did not converge, a report section that could not be drawn, or an internal error
+    (one line; ``--debug`` shows the traceback). :func:`filters._cli.run_guarded` holds
+    the policy.
+    """
+    from filters._cli import run_guarded
+
+    try:
+        args = build_app_parser().parse_args(list(sys.argv[1:] if argv is None else argv))
+        return run_guarded(args._run, args)
+    except SystemExit as exc:  # --help (0), a refused option (2, its line printed)
+        if isinstance(exc.code, str):
+            print(exc.code, file=sys.stderr)
+        return exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 1)
 
 
 if __name__ == "__main__":

@@ -13,8 +13,9 @@ import functools
 import sys
 from pathlib import Path
 
+from filters._cli import OptionError, check_output_dir
 from filters.cli import guarded
-from filters.models import names
+from filters.models import MODELS, names
 
 __all__ = ["register"]
 
@@ -68,6 +69,9 @@ def _cmd_reference(args: argparse.Namespace, *, parser: argparse.ArgumentParser)
         args.directory = None
     directory = args.directory or store.REFERENCE_DIR
     if args.action == "check":
+        if not Path(directory).is_dir():
+            what = "is not a folder" if Path(directory).exists() else "no such folder"
+            raise OptionError(f"--directory {str(directory)!r}: {what} (nothing to check)")
         schemas = {}
         for stem in sorted(p.stem for p in Path(directory).glob("*.json")):
             case = stem.split("__")[0]
@@ -83,8 +87,15 @@ def _cmd_reference(args: argparse.Namespace, *, parser: argparse.ArgumentParser)
             file=sys.stderr,
         )
         return 0 if not problems else 1
+    check_output_dir("--directory", directory)
     case_names = args.case or list(cases.CASES)
+    for c in case_names:
+        if c not in cases.CASES:
+            raise OptionError(f"--case {c!r}: unknown case; choose from {sorted(cases.CASES)}")
     models = args.model or list(names(reference=True))
+    for m in models:
+        if m not in MODELS:
+            raise OptionError(f"--model {m!r}: unknown model; choose from {sorted(MODELS)}")
     for m in models:
         levels = args.level or list(cases.LEVELS.get(m, {}))
         for case in case_names:

@@ -13,10 +13,14 @@ resampled to a uniform grid). All other values are SI, as in the project's main 
 from __future__ import annotations
 
 import argparse
+import functools
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
 __all__ = ["DESCRIPTION", "add_arguments", "run", "build_parser", "cli_main"]
+
+#: Allowed 1/dt [Hz] (the stepper's range, :class:`filters.interaction.InteractionOptions`).
+SAMPLE_RATE_RANGE = (1e4, 1e8)
 
 #: Description of the command (its ``--help``).
 DESCRIPTION = (
@@ -26,6 +30,7 @@ DESCRIPTION = (
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     """Add the options of the interaction command to parser ``p``."""
+    from .._cli import in_range, integer, positive
     from .cases import CASES
     from .contact import contacts, prefilters
 
@@ -43,10 +48,16 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         help="unit of the profile's roughness column (m, mm, um, ...; default m)",
     )
     p.add_argument(
-        "--speed", type=float, default=None, help="train speed [m/s] (default: the case's)"
+        "--speed",
+        type=positive("m/s"),
+        default=None,
+        help="train speed [m/s] > 0 (default: the case's)",
     )
     p.add_argument(
-        "--load", type=float, default=None, help="static wheel load [N] (default: the case's)"
+        "--load",
+        type=positive("N"),
+        default=None,
+        help="static wheel load [N] > 0 (default: the case's)",
     )
     p.add_argument(
         "--contact",
@@ -60,9 +71,14 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         default="mattress",
         help="quasi-static filter applied to the roughness of a hertz run",
     )
-    p.add_argument("--duration", type=float, default=None, help="simulated time [s]")
-    p.add_argument("--sample-rate", type=float, default=40e3, help="1/dt [Hz] (default 40k)")
-    p.add_argument("--seed", type=int, default=1, help="seed of random roughness cases")
+    p.add_argument("--duration", type=positive("s"), default=None, help="simulated time [s] > 0")
+    p.add_argument(
+        "--sample-rate",
+        type=in_range(SAMPLE_RATE_RANGE[0], SAMPLE_RATE_RANGE[1], "Hz"),
+        default=40e3,
+        help=f"1/dt [Hz] in [{SAMPLE_RATE_RANGE[0]:g}, {SAMPLE_RATE_RANGE[1]:g}] (default 40k)",
+    )
+    p.add_argument("--seed", type=integer(0), default=1, help="seed >= 0 of random roughness cases")
     p.add_argument("--out", type=Path, required=True, help="output folder")
     p.add_argument("--no-plot", action="store_true", help="skip the PNG plot")
 
@@ -78,47 +94,60 @@ def run(args: argparse.Namespace, *, plot: Callable | None = None) -> int:
     """Run the interaction command of parsed ``args``; returns the exit status.
 
     ``plot(result, path, *, spectra)`` draws ``<out>/interaction.png`` (skipped with
-    ``--no-plot`` or when None).
+    ``--no-plot`` or when None). The files are written all at once when the run succeeds
+    (:class:`filters._cli.StagedOutput`); errors raise (:func:`cli_main` and the
+    application report them as one line, :func:`filters._cli.run_guarded`).
     """
+    from .._cli import OptionError, StagedOutput, check_input_file
+    from ..cli import read_error
     from ..scene import Scene
     from .cases import case_profile
     from .simulate import InteractionOptions, band_spectra, simulate, write_csv
 
     speed, load = args.speed, args.load
-    if args.case is not None:
-        dur = 1.0 if args.duration is None else args.duration
-        c = case_profile(args.case, duration=dur + 0.01, speed=speed, load=load, seed=args.seed)
-        x, r, speed, load = c.x, c.r, c.speed, c.load
-    else:
-        from ..roughness import read_profile
+    if args.profile is not None and (speed is None or load is None):
+        raise OptionError("--profile needs --speed [m/s] and --load [N] (a file has no case)")
+    with StagedOutput("--out", args.out) as staged:
+        if args.case is not None:
+            dur = 1.0 if args.duration is None else args.duration
+            c = case_profile(args.case, duration=dur + 0.01, speed=speed, load=load, seed=args.seed)
+            x, r, speed, load = c.x, c.r, c.speed, c.load
+        else:
+            from ..roughness import read_profile
 
-        x, r = read_profile(
-            args.profile,
-            distance_unit=args.distance_unit,
-            displacement_unit=args.displacement_unit,
-            resample=True,
+            path = check_input_file("--profile", args.profile)
+            try:
+                x, r = read_profile(
+                    path,
+                    distance_unit=args.distance_unit,
+                    displacement_unit=args.displacement_unit,
+                    resample=True,
+                )
+            except ValueError as exc:
+                raise read_error("--profile", path, exc) from None
+        options = InteractionOptions(
+            contact=args.contact,
+            prefilter=None if args.prefilter == "none" else args.prefilter,
+            duration=args.duration,
+            sample_rate=args.sample_rate,
         )
-        if speed is None or load is None:
-            raise SystemExit("--profile needs --speed [m/s] and --load [N]")
-    options = InteractionOptions(
-        contact=args.contact,
-        prefilter=None if args.prefilter == "none" else args.prefilter,
-        duration=args.duration,
-        sample_rate=args.sample_rate,
-    )
-    res = simulate(Scene(load=load), x, r, speed=speed, options=options, progress=True)
-    spectra = band_spectra(res)
-    paths = write_csv(res, args.out, spectra=spectra)
-    if plot is not None and not args.no_plot:
-        plot(res, args.out / "interaction.png", spectra=spectra)
-        paths.append(args.out / "interaction.png")
+        try:
+            scene = Scene(load=load)
+        except ValueError as exc:
+            raise OptionError(f"--load: {exc}") from None
+        res = simulate(scene, x, r, speed=speed, options=options, progress=True)
+        spectra = band_spectra(res)
+        staged_paths = write_csv(res, staged.dir, spectra=spectra)
+        if plot is not None and not args.no_plot:
+            plot(res, staged.dir / "interaction.png", spectra=spectra)
+            staged_paths.append(staged.dir / "interaction.png")
     print(
         f"simulated {res.duration:.4g} s in {res.wall_time:.3g} s wall "
         f"({res.real_time_factor:.1f}x real time); loss of contact "
         f"{100 * res.loss_of_contact:.2f} % of samples"
     )
-    for pth in paths:
-        print(pth)
+    for pth in staged_paths:
+        print(staged.final(pth))
     return 0
 
 
@@ -136,4 +165,12 @@ def cli_main(argv: Sequence[str] | None = None, *, plot: Callable | None = None)
     >>> status
     0
     """
-    return run(build_parser().parse_args(None if argv is None else list(argv)), plot=plot)
+    from .._cli import Parser, run_guarded
+
+    p = Parser(prog="contact-filters interaction", description=DESCRIPTION)
+    add_arguments(p)
+    try:
+        args = p.parse_args(None if argv is None else list(argv))
+    except SystemExit as exc:
+        return exc.code if isinstance(exc.code, int) else 0
+    return run_guarded(functools.partial(run, plot=plot), args)

@@ -77,7 +77,8 @@ def test_filter_measured_file_round_trip(tmp_path, capsys):
     eff = read_table(out / "filter_effect.csv")
     assert "wavelength_m" in eff[0] and "filter_effect_window_dB" in eff[0]
     ((args, kwargs),) = plot.calls
-    assert args[0] == out / "filter_effect.png"
+    # drawn into the staging folder, whose files then move to --out together
+    assert args[0].name == "filter_effect.png"
     assert [r.model for r in args[1]] == ["window", "mattress"]
     assert kwargs == {"axis": "wavelength", "title": f"measured profile {f}"}
     assert "filter_effect.csv, filter_effect.png" in capsys.readouterr().err
@@ -94,18 +95,21 @@ def test_filter_without_plot_writes_tables_only(tmp_path, capsys):
     assert capsys.readouterr().err.rstrip().endswith("profile_results.csv, filter_effect.csv")
 
 
-def test_filter_requires_displacement_unit(tmp_path):
+def test_filter_requires_displacement_unit(tmp_path, capsys):
     """A measured file without a declared displacement unit shall be refused."""
     f = tmp_path / "p.txt"
     f.write_text("0 0\n1 1\n")
-    with pytest.raises(SystemExit, match="displacement-unit"):
-        run(["filter", "--profile", str(f)])
+    assert run(["filter", "--profile", str(f), "--out", str(tmp_path / "o")]) == 2
+    assert "--displacement-unit is required" in capsys.readouterr().err
+    assert not (tmp_path / "o").exists()
 
 
 def test_bad_scene_value_is_a_clean_error(capsys, tmp_path):
     """A non-physical load shall give exit code 2 and a message naming it, not a traceback."""
-    assert run(["filter", "--shape", "dipped", "--load", "-5", "--out", str(tmp_path)]) == 2
-    assert "contact-filters: error: load" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as e:
+        run(["filter", "--shape", "dipped", "--load", "-5", "--out", str(tmp_path)])
+    assert e.value.code == 2
+    assert "argument --load: must be > 0 [N], got '-5'" in capsys.readouterr().err
 
 
 def test_unknown_model_is_refused_by_the_parser(capsys):
@@ -176,7 +180,7 @@ def test_measured_writes_table_with_combined_rail(tmp_path, cosine_lines):
             expect = 10 * math.log10(10 ** (lw / 10) + 10 ** (lr / 10))
             assert_allclose(float(row["combined_energy_sum_dB_re_1um"]), expect, atol=1e-3)
     ((args, kwargs),) = plot.calls
-    assert args[1] == out / "measured_bands.png"
+    assert args[1].name == "measured_bands.png"  # in the staging folder, then moved to out
     assert list(args[0].equivalent_level) == ["window", "mattress"]
     stored = column(out / "measured_bands.csv", "combined_energy_sum_dB_re_1um")
     assert_allclose(kwargs["combined"], stored, rtol=1e-5, atol=0)

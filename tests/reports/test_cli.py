@@ -4,7 +4,6 @@ import tomllib
 from pathlib import Path
 
 import numpy as np
-import pytest
 
 from reports import cli
 
@@ -19,9 +18,7 @@ def test_entry_point_is_the_application():
 
 def test_help_lists_every_layers_commands(capsys):
     """--help shall exit 0 and list the commands of every layer."""
-    with pytest.raises(SystemExit) as e:
-        cli.main(["--help"])
-    assert e.value.code == 0
+    assert cli.main(["--help"]) == 0
     out = capsys.readouterr().out
     for command in ("filter", "measured", "interaction", "reference", "demo", "report"):
         assert f"    {command}" in out, command
@@ -62,9 +59,7 @@ def test_interaction_writes_files_and_plot(tmp_path):
 
 def test_reference_without_action_is_refused(capsys):
     """``reference`` without an action (or --check) shall exit 2 naming the actions."""
-    with pytest.raises(SystemExit) as e:
-        cli.main(["reference"])
-    assert e.value.code == 2
+    assert cli.main(["reference"]) == 2
     assert "generate or check" in capsys.readouterr().err
 
 

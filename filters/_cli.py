@@ -1,0 +1,321 @@
+"""Shared machinery of the ``contact-filters`` commands: errors, typed options, outputs.
+
+Every command of every layer (:mod:`filters.cli`, :mod:`validation.cli`, :mod:`reports.cli`)
+keeps one policy on errors (:func:`run_guarded`):
+
+==============================================  =====================================
+what went wrong                                 what the user sees, exit status
+==============================================  =====================================
+a bad option value (argparse, :class:`OptionError`),  one line on stderr naming the
+a bad value found by the API (ValueError and the      option and the allowed range, 2
+project's domain errors), a file that cannot be
+read or written (OSError)
+a solver that did not converge                  one line with the solver's reason, 1
+(:class:`~filters.errors.ConvergenceError`), out
+of memory
+anything else (a bug)                           one line "internal error ... rerun with
+                                                --debug", 1
+==============================================  =====================================
+
+``--debug`` (a global option of ``contact-filters``, also accepted after any command)
+lets every exception through with its traceback. API messages name the API's parameters;
+the snake_case ones that are options of the command are rewritten as the option
+(``sample_rate`` -> ``--sample-rate``, "pass resample=True" -> "pass --resample").
+
+Typed options (:func:`real`, :func:`positive`, :func:`in_range`, :func:`integer`,
+:func:`real_list`) refuse a bad value while the command line is parsed, so that argparse
+names the option. Output folders are checked before any work (:func:`check_output_dir`)
+and written through :class:`StagedOutput`: the files go to a hidden folder beside the
+target and are moved into it only when the command succeeds, so a failed command leaves
+the output folder absent or unchanged.
+"""
+
+from __future__ import annotations
+
+import argparse
+import functools
+import math
+import os
+import re
+import shutil
+import sys
+import tempfile
+from collections.abc import Callable
+from pathlib import Path
+
+from .errors import ContactFilterError, ConvergenceError
+
+__all__ = [
+    "OptionError",
+    "Parser",
+    "run_guarded",
+    "guarded",
+    "add_debug",
+    "real",
+    "positive",
+    "in_range",
+    "integer",
+    "real_list",
+    "check_input_file",
+    "check_output_dir",
+    "StagedOutput",
+]
+
+PROG = "contact-filters"
+
+
+class OptionError(ValueError):
+    """A bad command-line value; the message names the option and the allowed range."""
+
+
+class Parser(argparse.ArgumentParser):
+    """An ArgumentParser whose errors are one line on stderr (exit status 2)."""
+
+    def error(self, message: str):  # noqa: D102 - argparse API
+        print(f"{self.prog}: error: {message} (see {self.prog} --help)", file=sys.stderr)
+        raise SystemExit(2)
+
+
+def add_debug(parser: argparse.ArgumentParser, *, top: bool = False) -> None:
+    """Add ``--debug`` to ``parser`` and, recursively, to every sub-command's parser.
+
+    On the top parser its default is False; on the sub-commands it sets the same flag
+    only when given (so ``contact-filters --debug filter ...`` and
+    ``contact-filters filter --debug ...`` both work).
+    """
+    names = {s for a in parser._actions for s in a.option_strings}
+    if "--debug" not in names:
+        parser.add_argument(
+            "--debug",
+            action="store_true",
+            default=False if top else argparse.SUPPRESS,
+            help="show the full traceback of any error (for bug reports)",
+        )
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            for sub in action.choices.values():
+                add_debug(sub)
+
+
+def _one_line(text: str) -> str:
+    return " ".join(str(text).split())
+
+
+def _as_options(message: str, args: argparse.Namespace) -> str:
+    """``message`` with the command's snake_case parameter names written as its options."""
+    for dest in vars(args):
+        if dest.startswith("_") or dest in ("command", "action", "debug"):
+            continue
+        opt = "--" + dest.replace("_", "-")
+        message = message.replace(f"pass {dest}=True", f"pass {opt}")
+        if "_" in dest:
+            message = re.sub(rf"(?<![-\w]){re.escape(dest)}\b", opt, message)
+    return message
+
+
+def run_guarded(handler: Callable[[argparse.Namespace], int], args: argparse.Namespace) -> int:
+    """Run ``handler(args)`` under the error policy of the module docstring; the exit status."""
+    if getattr(args, "debug", False):
+        return handler(args)
+    command = getattr(args, "command", None)
+    prog = f"{PROG} {command}" if command else PROG
+    try:
+        return handler(args)
+    except ConvergenceError as exc:
+        print(f"{prog}: error: {_one_line(exc)}", file=sys.stderr)
+        return 1
+    except (ValueError, ContactFilterError) as exc:
+        print(f"{prog}: error: {_one_line(_as_options(str(exc), args))}", file=sys.stderr)
+        return 2
+    except OSError as exc:
+        what = exc.strerror or str(exc)
+        where = f": {exc.filename}" if exc.filename else ""
+        print(f"{prog}: error: {_one_line(what)}{where}", file=sys.stderr)
+        return 2
+    except MemoryError:
+        print(f"{prog}: error: out of memory (a smaller problem would fit)", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print(f"{prog}: interrupted", file=sys.stderr)
+        return 130
+    except Exception as exc:  # noqa: BLE001 - a bug: one line, the traceback with --debug
+        print(
+            f"{prog}: internal error ({type(exc).__name__}: {_one_line(exc)[:300]}); "
+            "rerun with --debug for the traceback and report it",
+            file=sys.stderr,
+        )
+        return 1
+
+
+def guarded(handler: Callable[[argparse.Namespace], int]) -> Callable[[argparse.Namespace], int]:
+    """``handler`` run under :func:`run_guarded` (a command's ``_run``)."""
+
+    @functools.wraps(handler)
+    def run(args: argparse.Namespace) -> int:
+        return run_guarded(handler, args)
+
+    return run
+
+
+# --- typed options (argparse ``type=``) ------------------------------------------------
+
+
+def _number(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not math.isfinite(v):
+        raise argparse.ArgumentTypeError(f"must be a finite number, got {text!r}")
+    return v
+
+
+def real(text: str) -> float:
+    """A finite real number."""
+    return _number(text)
+
+
+def positive(unit: str = "", *, allow_zero: bool = False) -> Callable[[str], float]:
+    """A finite number > 0 (>= 0 with ``allow_zero``) in ``unit`` (for the message)."""
+    u = f" [{unit}]" if unit else ""
+
+    def parse(text: str) -> float:
+        v = _number(text)
+        if v < 0 or (v == 0 and not allow_zero):
+            raise argparse.ArgumentTypeError(
+                f"must be {'>= 0' if allow_zero else '> 0'}{u}, got {text!r}"
+            )
+        return v
+
+    parse.__name__ = "number"  # argparse's "invalid <name> value" wording
+    return parse
+
+
+def in_range(lo: float, hi: float, unit: str = "", *, closed: bool = True) -> Callable:
+    """A finite number in [lo, hi] (open interval unless ``closed``)."""
+    u = f" [{unit}]" if unit else ""
+
+    def parse(text: str) -> float:
+        v = _number(text)
+        ok = lo <= v <= hi if closed else lo < v < hi
+        if not ok:
+            b = "[]" if closed else "()"
+            raise argparse.ArgumentTypeError(
+                f"must be in {b[0]}{lo:g}, {hi:g}{b[1]}{u}, got {text!r}"
+            )
+        return v
+
+    parse.__name__ = "number"
+    return parse
+
+
+def integer(minimum: int) -> Callable[[str], int]:
+    """An integer >= ``minimum``."""
+
+    def parse(text: str) -> int:
+        try:
+            v = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
+        if v < minimum:
+            raise argparse.ArgumentTypeError(f"must be an integer >= {minimum}, got {text!r}")
+        return v
+
+    parse.__name__ = "integer"
+    return parse
+
+
+def real_list(text: str) -> list[float]:
+    """Comma- (or semicolon-) separated finite numbers, at least one."""
+    fields = [t for t in text.replace(";", ",").split(",") if t.strip()]
+    if not fields:
+        raise argparse.ArgumentTypeError(f"expected comma-separated numbers, got {text!r}")
+    try:
+        return [_number(t.strip()) for t in fields]
+    except argparse.ArgumentTypeError:
+        raise argparse.ArgumentTypeError(
+            f"expected comma-separated finite numbers, got {text!r}"
+        ) from None
+
+
+# --- files and folders ------------------------------------------------------------------
+
+
+def check_input_file(option: str, path) -> Path:
+    """``path`` after checking it is a readable file (OptionError naming ``option``)."""
+    p = Path(path)
+    if not p.exists():
+        raise OptionError(f"{option} {str(p)!r}: no such file")
+    if p.is_dir():
+        raise OptionError(f"{option} {str(p)!r}: is a folder, not a file")
+    if not os.access(p, os.R_OK):
+        raise OptionError(f"{option} {str(p)!r}: cannot be read (permission denied)")
+    return p
+
+
+def _existing_ancestor(p: Path) -> Path:
+    a = p
+    while not a.exists():
+        if a.parent == a:
+            break
+        a = a.parent
+    return a
+
+
+def check_output_dir(option: str, path) -> Path:
+    """``path`` after checking it can be a folder we write in (OptionError otherwise).
+
+    It is a folder, or can be created: no file stands at it or at any of its parents, and
+    its nearest existing parent is writable. Nothing is created.
+    """
+    p = Path(path)
+    if p.exists() and not p.is_dir():
+        raise OptionError(f"{option} {str(p)!r}: exists and is not a folder (give a folder)")
+    anchor = _existing_ancestor(p)
+    if not anchor.is_dir():
+        raise OptionError(
+            f"{option} {str(p)!r}: {str(anchor)!r} is a file, so no folder can be made under it"
+        )
+    if not os.access(anchor, os.W_OK | os.X_OK):
+        raise OptionError(f"{option} {str(p)!r}: cannot write in {str(anchor)!r}")
+    return p
+
+
+class StagedOutput:
+    """Write a command's files all at once, or not at all.
+
+    ``with StagedOutput("--out", folder) as out:`` checks ``folder``
+    (:func:`check_output_dir`), makes a hidden staging folder in its nearest existing
+    parent and yields this object; the command writes under ``out.dir``. On success the
+    staged files are moved into ``folder`` (created), replacing files of the same name;
+    on any exception the staging folder is removed and ``folder`` is left as it was.
+    """
+
+    def __init__(self, option: str, folder):
+        self.option = option
+        self.folder = check_output_dir(option, folder)
+        self.dir: Path | None = None
+        self.published: list[Path] = []
+
+    def __enter__(self) -> StagedOutput:
+        anchor = _existing_ancestor(self.folder)
+        self.dir = Path(tempfile.mkdtemp(prefix=".contact-filters-staging-", dir=anchor))
+        return self
+
+    def final(self, staged) -> Path:
+        """Where the staged file ``staged`` goes (or went) in the output folder."""
+        return self.folder / Path(staged).relative_to(self.dir)
+
+    def __exit__(self, exc_type, exc, tb) -> bool:
+        try:
+            if exc_type is None:
+                files = sorted(p for p in self.dir.rglob("*") if p.is_file())
+                self.folder.mkdir(parents=True, exist_ok=True)
+                for p in files:
+                    dest = self.final(p)
+                    dest.parent.mkdir(parents=True, exist_ok=True)
+                    os.replace(p, dest)
+                    self.published.append(dest)
+        finally:
+            shutil.rmtree(self.dir, ignore_errors=True)
+        return False
