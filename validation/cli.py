@@ -13,7 +13,9 @@ import functools
 import sys
 from pathlib import Path
 
+from filters._cli import OptionError, check_output_dir
 from filters.cli import guarded
+from filters.models import MODELS
 
 __all__ = ["register"]
 
@@ -73,7 +75,7 @@ def register(subparsers) -> None:
 
 
 def _cmd_reference(args: argparse.Namespace, *, parser: argparse.ArgumentParser) -> int:
-    from validation import manifest, store
+    from validation import cases, manifest, store
 
     if args.action is None:
         if not args.check:
@@ -82,11 +84,21 @@ def _cmd_reference(args: argparse.Namespace, *, parser: argparse.ArgumentParser)
         args.directory = None
     directory = args.directory or store.REFERENCE_DIR
     if args.action == "check":
+        if not Path(directory).is_dir():
+            what = "is not a folder" if Path(directory).exists() else "no such folder"
+            raise OptionError(f"--directory {str(directory)!r}: {what} (nothing to check)")
         result = manifest.check(Path(directory))
         for pr in result.problems:
             print(f"contact-filters: {pr}", file=sys.stderr)
         print(f"contact-filters: {result.summary()}", file=sys.stderr)
         return 0 if result.ok else 1
+    check_output_dir("--directory", directory)
+    for c in args.case or ():
+        if c not in cases.CASES:
+            raise OptionError(f"--case {c!r}: unknown case; choose from {sorted(cases.CASES)}")
+    for m in args.model or ():
+        if m not in MODELS:
+            raise OptionError(f"--model {m!r}: unknown model; choose from {sorted(MODELS)}")
     manifest.generate(
         args.case,
         args.model,
