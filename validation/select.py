@@ -7,17 +7,19 @@ band) its curvature ratio CR = 1/(A k^2 R) is estimated from the band amplitude
 A = sqrt(2) x band rms. The stability map (:mod:`validation.stability`) gives each
 model's measured band error at the nearest stored (CR, f_ND) cell, taking the
 smaller stored CR when between two (the conservative side: errors grow as CR falls).
-The recommended model is the cheapest (registry cost per position,
-:func:`filters.models.cheapest_first`) whose error in every significant band is within
-the tolerance; if none of the mapped fast models meets it, the cheapest reference model
-is recommended (the Boussinesq solver: its agreement with the FE reference is checked in
-``pytest validation/``), and the dearest reference model (the finite elements) for
-scenes beyond the map.
+Each map cell names the reference it was measured against (the finite elements where
+a stored Fig. 6 case holds them, :mod:`validation.stability`); the recommendation names
+the references behind each model's worst cell. The recommended model is the cheapest
+(registry cost per position, :func:`filters.models.cheapest_first`) whose error in every
+significant band is within the tolerance; if none of the mapped fast models meets it,
+the cheapest reference model is recommended (the Boussinesq solver: its agreement with
+the FE reference is checked in ``pytest validation/``), and the dearest reference model
+(the finite elements) for scenes beyond the map.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -46,6 +48,9 @@ class Recommendation:
         (NaN where the map has no value).
     bands : ndarray
         Significant band centres (f_ND) and ``curvature_ratios`` their estimated CR.
+    references : dict
+        Per mapped model, the reference of the map cell that gave its largest error ("" if
+        none).
     """
 
     model: str
@@ -53,6 +58,7 @@ class Recommendation:
     errors_dB: dict
     bands: np.ndarray
     curvature_ratios: np.ndarray
+    references: dict = field(default_factory=dict)
 
 
 def roughness_regime(
@@ -101,9 +107,9 @@ def recommend(
     m = stability.load(directory=directory)
     map_crs = np.unique(m["cr"])
     map_fs = np.unique(m["f_nd"])
-    errors = {}
+    errors, refs = {}, {}
     for j, model in enumerate(m["models"]):
-        worst = 0.0
+        worst, refs[model] = 0.0, ""
         for c, cr in zip(centres, crs, strict=True):
             below = map_crs[map_crs <= cr]
             cr_cell = below.max() if below.size else map_crs.min()
@@ -112,6 +118,8 @@ def recommend(
             e = m["error_dB"][k, j] if m["status"][k, j] < 3 else np.inf
             if cr < map_crs.min() or not np.isfinite(e):
                 e = np.inf
+            if float(e) >= worst:
+                refs[model] = m["references"][int(m["reference"][k])]
             worst = max(worst, float(e))
         errors[model] = worst
     order = cheapest_first(names())
@@ -123,14 +131,15 @@ def recommend(
             reason = (
                 f"{model}: its largest mapped band error over the significant bands "
                 f"(f_ND {centres.min():.2g}-{centres.max():.2g}, CR down to "
-                f"{crs.min():.2g}) is {errors[model]:.2g} dB <= {tol:g} dB"
+                f"{crs.min():.2g}) is {errors[model]:.2g} dB <= {tol:g} dB (against "
+                f"{refs[model] or 'the map reference'})"
                 + (
                     f"; cheaper models exceed it ({cheaper})"
                     if cheaper
                     else "; it is the cheapest model"
                 )
             )
-            return Recommendation(model, reason, errors, centres, crs)
+            return Recommendation(model, reason, errors, centres, crs, refs)
     references = cheapest_first(names(reference=True))
     if crs.min() < map_crs.min():
         model = references[-1]
@@ -146,4 +155,4 @@ def recommend(
             + ", ".join(f"{mm} {e:.2g} dB" for mm, e in errors.items())
             + f"): use model {model!r} ({info(model).title})"
         )
-    return Recommendation(model, reason, errors, centres, crs)
+    return Recommendation(model, reason, errors, centres, crs, refs)

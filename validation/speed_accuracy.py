@@ -1,38 +1,42 @@
-"""Speed against accuracy: every model at several resolutions (issue 5, item 4).
+"""Speed against accuracy, per case: every model at several resolutions (issue 13, item 5).
 
-For each model and resolution setting the cosine filter effect at curvature ratio 10
-(seed Fig. 6 conditions: delta0 = 40 um, f_ND over the bands 0.1 ... 5) is computed
-through the shared interface and compared with the stored converged reference of
-``fig6_cr10`` (:func:`validation.compare.reference_for`): max and RMS band error [dB];
-the smooth-Hertz load error at the Hertz approach [%]; and the wall time per wheel
-position [s]. Settings:
+For each case of :data:`CASES` (the seed's Fig. 6 cosine at curvature ratio 10, 1 and
+0.3, the dipped joint at 50 kN, the Fig. 5 load against amplitude) every model runs at
+several settings and is compared with the case's reference as stored
+(:func:`validation.compare.case_reference`: the finite elements wherever they are stored
+and converged, the Boussinesq solver only in the declared gaps):
 
-- sampled line models (mattress, window): profile samples per contact length 2a
-  (with samples per wavelength = that / 5, at least 8);
-- Remington: the same sampling (its transfer function is exact; only the FFT
-  application depends on it);
-- Boussinesq: cells per Hertz semi-axis (``resolution``);
-- FE: elements per contact semi-length (``resolution``), when requested live (slow);
-  by default its rows come from the stored ``fig6_cr10`` finite-element levels (coarse,
-  fine; not the finer level, run in two bands only), over the bands they cover (f_ND
-  0.1 ... 1.25), with the wall time per position the generation recorded (two
-  generations sharing the two cores).
+- a cosine case: the largest and the RMS one-third-octave band error [dB] of the filter
+  effect, and the largest |q - q_ref| / A [%];
+- the dipped joint: the band errors [dB] of the whole profile and the largest
+  |q - q_ref| [um] over its positions;
+- Fig. 5: the largest |F / F_ref - 1| [%] of the blocked force on crest and trough;
 
-By default every registered model with settings here runs live when its registry cost
-per position is at most :data:`LIVE_COST_S`, and the dearer ones (the finite elements)
-give their stored rows.
+and the wall time per wheel position [s]. Settings come from each model's typed options
+(:func:`filters.models.options`), with no model named here:
 
-The reference is the first stored that covers every band (``complete=True``: the
-Boussinesq solver at its fine level, itself checked against the finite elements where they
-are stored, ``validation/test_reference.py``).
+- a model with a ``resolution`` option: 1/8, 1/4, 1/2 and 1 times its default (the
+  Boussinesq solver: 4, 8, 16, 32 cells per Hertz semi-axis), on profiles of 160
+  samples per contact length 2a;
+- any other model: profile samples per contact length 2a, :data:`SAMPLES_PER_CONTACT`
+  (cosines: at least 8 samples per wavelength, 1/5 of that number).
+
+The models whose registry cost per position is at most :data:`LIVE_COST_S` run live;
+the dearer ones (the finite elements) give their stored levels, each judged against the
+finest level stored above it (:func:`validation.compare.level_reference`: its own
+convergence), with the wall time per position the generation recorded. The chart
+(:func:`reports.figures.plot_speed_accuracy`, one panel per case) shows where each fast
+model stops being good enough: its error stops falling with resolution at the model's
+own error, above or below the tolerances :data:`TOLERANCES`.
 
 ``run()`` returns the table and ``store_results()`` writes it to
-``validation/reference/speed_accuracy.csv`` (with provenance); the report draws the chart
-(:func:`reports.figures.plot_speed_accuracy`).
+``validation/reference/speed_accuracy.csv`` (with provenance); ``python -m
+validation.speed_accuracy`` does both (a few minutes).
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import sys
 import time
@@ -40,207 +44,367 @@ from pathlib import Path
 
 import numpy as np
 
-from filters import analysis, bands, roughness
+from filters import analysis, roughness
+from filters.errors import ContactFilterError
 from filters.models import get_model, info, names
 
 from . import cases, compare, store
 
-__all__ = ["SETTINGS", "LIVE_COST_S", "run", "store_results", "load", "STEM"]
+__all__ = [
+    "CASES",
+    "COLUMNS",
+    "LIVE_COST_S",
+    "METRICS",
+    "SAMPLES_PER_CONTACT",
+    "STEM",
+    "TOLERANCES",
+    "EXTRA_PANELS",
+    "panels",
+    "settings",
+    "run",
+    "store_results",
+    "load",
+    "verdicts",
+]
 
 STEM = "speed_accuracy"
+#: The cases of the chart, in panel order.
+CASES: tuple[str, ...] = (
+    "fig6_cr10",
+    "fig6_cr1",
+    "fig6_cr0p3",
+    "dipped_50kN",
+    "fig5_load_amplitude",
+)
 #: Stored numeric columns, in order.
 COLUMNS = (
+    "case_index",
     "model_index",
     "setting_index",
     "max_error_dB",
     "rms_error_dB",
+    "max_q_error_um",
+    "q_error_of_amplitude_pct",
+    "max_force_error_pct",
     "hertz_load_error_pct",
     "seconds_per_position",
 )
-
-#: model -> list of (setting label, profile samples per 2a, model options)
-SETTINGS: dict[str, list[tuple[str, int, dict]]] = {
-    "window": [(f"{n} samples/2a", n, {}) for n in (20, 40, 80, 160)],
-    "mattress": [(f"{n} samples/2a", n, {}) for n in (20, 40, 80, 160, 320)],
-    "remington": [(f"{n} samples/2a", n, {}) for n in (20, 40, 80, 160)],
-    "boussinesq": [(f"resolution {r:g}", 160, {"resolution": r}) for r in (4.0, 8.0, 16.0, 32.0)],
-    "fem": [(f"resolution {r:g}", 160, {"resolution": r}) for r in (3.0, 5.0, 8.0)],
+#: The error each case kind is judged by on the chart: (column, axis label).
+METRICS: dict[str, tuple[str, str]] = {
+    "cosine": ("max_error_dB", "max one-third-octave band error [dB]"),
+    "profile": ("max_error_dB", "max one-third-octave band error [dB]"),
+    "amplitude": ("max_force_error_pct", "max |F/F_ref - 1| [%]"),
 }
-#: Largest registry cost per wheel position [s] of a model run live by default.
+#: Tolerances drawn on the chart and used by :func:`verdicts`, per metric column: band
+#: errors 1 dB (the stability map's "ok") and 3 dB (the seed's claim for the mattress,
+#: section 5.1); the Fig. 5 force 1 % and 5 % (the seed's "quite similar", 5.1).
+TOLERANCES: dict[str, tuple[float, ...]] = {
+    "max_error_dB": (1.0, 3.0),
+    "max_force_error_pct": (1.0, 5.0),
+}
+#: Further panels of a case kind beyond its :data:`METRICS` one (the dipped joint's q
+#: error, which the finite-element levels have at their positions) with their lines: 3 um
+#: is the tolerance the reference itself meets (0.1 % of the depth h,
+#: ``validation/test_reference.py``).
+EXTRA_PANELS: dict[str, tuple[tuple[str, str, tuple[float, ...]], ...]] = {
+    "profile": (("max_q_error_um", "max |q - q_ref| [um]", (3.0,)),),
+}
+#: Profile samples per contact length 2a of the settings of a model without a
+#: ``resolution`` option.
+SAMPLES_PER_CONTACT = (20, 40, 80, 160, 320)
+#: Fractions of the default ``resolution`` of the settings of a model that has one.
+RESOLUTION_FRACTIONS = (0.125, 0.25, 0.5, 1.0)
+#: Largest registry cost per wheel position [s] of a model run live.
 LIVE_COST_S = 1.0
 
 
-#: f_ND samples: one log-equal step per band edge set (bands 0.1 ... 5), 3 per band.
-def _f_nd() -> np.ndarray:
-    return cases.fig6_f_nd()
+def settings(model: str) -> list[tuple[str, int, dict]]:
+    """(label, profile samples per 2a, model options) of each setting of ``model``, from
+    its typed options record (module docstring).
 
-
-def _hertz_load_error(model: str, n: int, options: dict) -> float:
-    s = cases.S40
-    dx = 2 * s.semi_length / n
-    m = math.ceil(8 * s.semi_length / dx)
-    x = np.arange(-m, m + 1) * dx
-    options = cases.run_options(model, options)
-    f = get_model(model).blocked_force(s, x, np.zeros_like(x), positions=[0.0], **options)
-    return float(f[0] / s.load - 1)
-
-
-def _filter_effect(model: str, n: int, options: dict) -> tuple[np.ndarray, float, int]:
-    s = cases.S40
-    mod = get_model(model)
-    options = cases.run_options(model, options)
-    f = _f_nd()
-    h = np.empty_like(f)
-    t = 0.0
-    for i, fi in enumerate(np.concatenate([f[:1], f])):  # the first solve warms caches
-        i -= 1
-        lam = 2 * s.semi_length / fi
-        amp = roughness.amplitude_for_curvature_ratio(
-            wavelength=lam, curvature_ratio=10.0, wheel_radius=s.wheel_radius
-        )
-        x, r = analysis.cosine_profile(
-            s,
-            wavelength=lam,
-            amplitude=amp,
-            samples_per_contact=n,
-            samples_per_wavelength=max(8, n // 5),
-        )
-        t0 = time.perf_counter()
-        q = mod.equivalent_roughness(s, x, r, positions=[0.0, lam / 2], **options)
-        if i >= 0:
-            t += time.perf_counter() - t0
-            h[i] = (q[0] - q[1]) / (2 * amp)
-    return h, t, 2 * f.size
-
-
-def _stored_rows(model: str, lref: np.ndarray, centres: np.ndarray, directory: Path):
-    """Rows of ``model`` from its stored fig6_cr10 levels: (label, max, rms, Hertz %, s/pos)."""
-    rows = []
-    for level, opts in cases.LEVELS[model].items():
-        if not compare.available("fig6_cr10", model, level, directory=directory):
-            continue
-        if cases.CASES["fig6_cr10"].partial_level(model, level):
-            continue  # a level run only in a few bands (FE finer): no row of its own
-        cols, meta = cases.load("fig6_cr10", model, level, directory=directory)
-        c, lv = compare.fig6_levels(cols)
-        keep = np.isin(np.round(centres, 9), np.round(c, 9))
-        err = lv - lref[keep]
-        try:
-            he = compare.hertz_errors(model, level, directory=directory)
-            hz = 100 * float(he["load_error"][0])
-        except (store.ReferenceDataError, FileNotFoundError):
-            hz = np.nan
-        label = ", ".join(f"{k} {v:g}" for k, v in opts.items())
-        rows.append(
-            (
-                f"{model}: {label} (stored, bands to {c[-1]:.3g})",
-                float(np.max(np.abs(err))),
-                float(np.sqrt(np.mean(err**2))),
-                hz,
-                float(np.mean(cols["wall_time_s"])) / 2,
-            )
-        )
-    return sorted(rows, key=lambda row: row[-1])  # cheapest first, as the live settings
+    >>> [s[0] for s in settings("boussinesq")]
+    ['resolution 4', 'resolution 8', 'resolution 16', 'resolution 32']
+    >>> settings("window")[0]
+    ('20 samples/2a', 20, {})
+    """
+    opts = get_model(model).Options()
+    if "resolution" in {f.name for f in dataclasses.fields(opts)}:
+        return [
+            (f"resolution {f * opts.resolution:g}", 160, {"resolution": f * opts.resolution})
+            for f in RESOLUTION_FRACTIONS
+        ]
+    return [(f"{n} samples/2a", n, {}) for n in SAMPLES_PER_CONTACT]
 
 
 def _live(model: str) -> bool:
     return info(model).cost <= LIVE_COST_S
 
 
+def _hertz_load_error(model: str, n: int, options: dict) -> float:
+    """Relative error of the blocked force at the Hertz approach on a smooth rail [-]."""
+    s = cases.S40
+    dx = 2 * s.semi_length / n
+    m = math.ceil(8 * s.semi_length / dx)
+    x = np.arange(-m, m + 1) * dx
+    f = get_model(model).blocked_force(s, x, np.zeros_like(x), positions=[0.0], **options)
+    return float(f[0] / s.load - 1)
+
+
+def _cosine(case: str, model: str, n: int, options: dict, ref) -> dict:
+    """A cosine case at one setting: band errors against ``ref`` and |q - q_ref| / A."""
+    c = cases.CASES[case]
+    s, cr = c.scene, float(c.parameters["curvature_ratio"])
+    mod = get_model(model)
+    f = ref.points
+    crest, trough, amp = np.empty_like(f), np.empty_like(f), np.empty_like(f)
+    t = 0.0
+    for i, fi in enumerate(np.concatenate([f[:1], f])):  # the first solve warms caches
+        lam = 2 * s.semi_length / fi
+        a = roughness.amplitude_for_curvature_ratio(
+            wavelength=lam, curvature_ratio=cr, wheel_radius=s.wheel_radius
+        )
+        x, r = analysis.cosine_profile(
+            s,
+            wavelength=lam,
+            amplitude=a,
+            samples_per_contact=n,
+            samples_per_wavelength=max(8, n // 5),
+        )
+        t0 = time.perf_counter()
+        q = mod.equivalent_roughness(s, x, r, positions=[0.0, lam / 2], **options)
+        if i > 0:
+            t += time.perf_counter() - t0
+            crest[i - 1], trough[i - 1], amp[i - 1] = q[0], q[1], a
+    cols = {"f_nd": f, "q_crest_m": crest, "q_trough_m": trough, "H": (crest - trough) / (2 * amp)}
+    cols["amplitude_m"] = amp
+    return {**_band_errors(case, cols, ref), "seconds_per_position": t / (2 * f.size)}
+
+
+def _band_errors(case: str, cols: dict, ref) -> dict:
+    """Band and q errors of a cosine curve ``cols`` (at the reference's points) against
+    the reference."""
+    _, members = compare._band_members(case, ref.points)
+    lm = np.array(
+        [compare._band_level(cols, fs, c) for c, fs in zip(ref.centres, members, strict=True)]
+    )
+    err = lm - ref.levels
+    err = err[np.isfinite(err)]
+    has = ref.point_sources != ""
+    dq = np.maximum(
+        np.abs(cols["q_crest_m"] - ref.columns["q_crest_m"]),
+        np.abs(cols["q_trough_m"] - ref.columns["q_trough_m"]),
+    )[has]
+    return {
+        "max_error_dB": float(np.max(np.abs(err))) if err.size else np.nan,
+        "rms_error_dB": float(np.sqrt(np.mean(err**2))) if err.size else np.nan,
+        "q_error_of_amplitude_pct": float(100 * np.max(dq / ref.columns["amplitude_m"][has])),
+    }
+
+
+def _profile(case: str, model: str, n: int, options: dict, ref) -> dict:
+    """The dipped joint (seed Eq. 16 with the case's depth and half-length) sampled at
+    ``n`` samples per 2a, q at the reference's positions: band and q errors."""
+    c = cases.CASES[case]
+    s = c.scene
+    a = s.semi_length
+    dx = 2 * a / n
+    m = math.ceil((float(np.max(np.abs(ref.points))) + 12 * a) / dx)
+    x = np.arange(-m, m + 1) * dx
+    r = roughness.dipped_joint(
+        x, depth=c.parameters["depth_m"], half_length=c.parameters["half_length_m"]
+    )
+    mod = get_model(model)
+    mod.equivalent_roughness(s, x, r, positions=ref.points[:1], **options)  # warm caches
+    t0 = time.perf_counter()
+    q = np.asarray(mod.equivalent_roughness(s, x, r, positions=ref.points, **options))
+    t = time.perf_counter() - t0
+    cols = {"x_c_m": ref.points, "r_m": ref.columns["r_m"], "q_m": q}
+    _, lm = compare._profile_levels(case, cols)
+    err = lm - ref.levels if lm.size == ref.levels.size else np.empty(0)
+    err = err[np.isfinite(err)]
+    return {
+        "max_error_dB": float(np.max(np.abs(err))) if err.size else np.nan,
+        "rms_error_dB": float(np.sqrt(np.mean(err**2))) if err.size else np.nan,
+        "max_q_error_um": 1e6 * float(np.max(np.abs(q - ref.columns["q_m"]))),
+        "seconds_per_position": t / ref.points.size,
+    }
+
+
+def _amplitude(case: str, model: str, n: int, options: dict, ref) -> dict:
+    """The Fig. 5 blocked force on crest and trough at each amplitude: force error."""
+    c = cases.CASES[case]
+    s, lam = c.scene, float(c.parameters["wavelength_m"])
+    mod = get_model(model)
+    err = []
+    t = 0.0
+    for i, amp in enumerate(np.concatenate([ref.points[:1], ref.points])):
+        x, r = analysis.cosine_profile(s, wavelength=lam, amplitude=amp, samples_per_contact=n)
+        t0 = time.perf_counter()
+        f = mod.blocked_force(s, x, r, positions=[0.0, lam / 2], **options)
+        if i > 0:
+            t += time.perf_counter() - t0
+            j = i - 1
+            err += [f[0] / ref.columns["F_crest_N"][j] - 1, f[1] / ref.columns["F_trough_N"][j] - 1]
+    return {
+        "max_force_error_pct": 100 * float(np.max(np.abs(err))),
+        "seconds_per_position": t / (2 * ref.points.size),
+    }
+
+
+_RUNNERS = {"cosine": _cosine, "profile": _profile, "amplitude": _amplitude}
+
+
+def _stored_rows(case: str, model: str, directory: Path) -> list[dict]:
+    """Rows of ``model``'s stored levels of ``case``, each against the finest level
+    stored above it (none for the finest), cheapest first."""
+    rows = []
+    for row in compare.case_rows(case, directory=directory):
+        if row["model"] != model:
+            continue
+        opts = cases.LEVELS[model][row["level"]]
+        label = ", ".join(f"{k} {v:g}" for k, v in opts.items()) or row["level"]
+        rows.append(
+            {
+                "label": f"{model}: {label} (stored {row['level']}, against {row['reference']})",
+                "max_error_dB": row["max_dB"],
+                "rms_error_dB": row["rms_dB"],
+                "max_q_error_um": row["max_q_error_um"],
+                "q_error_of_amplitude_pct": row["q_error_of_amplitude_pct"],
+                "max_force_error_pct": row["force_error_pct"],
+                "seconds_per_position": row["seconds_per_position"],
+            }
+        )
+    return sorted(rows, key=lambda r: r["seconds_per_position"])
+
+
 def run(
     models=None,
     *,
     stored=None,
+    case_names=CASES,
     directory: Path = store.REFERENCE_DIR,
     progress: bool = True,
-) -> dict[str, np.ndarray]:
-    """Compute the speed-accuracy table for ``models`` (see the module docstring).
+) -> dict:
+    """Compute the speed-accuracy table (module docstring).
 
-    ``models`` (run live) default to the registered models of :data:`SETTINGS` whose
-    cost is at most :data:`LIVE_COST_S`; ``stored`` (rows from their stored levels) to
-    the dearer registered ones.
+    Parameters
+    ----------
+    models : sequence of str, optional
+        Models run live (default: every registered model whose cost per position is at
+        most :data:`LIVE_COST_S`).
+    stored : sequence of str, optional
+        Models whose stored levels give their rows (default: the dearer ones).
+    case_names : sequence of str
+        Cases (each with a stored reference).
+    directory : path
+        Stored reference data.
+    progress : bool
+        tqdm progress bar on stderr.
 
     Returns
     -------
     dict
-        Columns: ``model_index`` (index into ``models``), ``setting_index``,
-        ``max_error_dB``, ``rms_error_dB``, ``hertz_load_error_pct``,
-        ``seconds_per_position``; plus ``labels`` (list of "model: setting") and
-        ``reference`` ("model/level").
+        The columns of :data:`COLUMNS` (one entry per row); ``labels`` ("model: setting"
+        per row), ``errors`` (the exception of a setting that raised, else ""), ``cases``,
+        ``kinds``, ``models`` and ``references`` (per case, the references used).
     """
     if models is None:
-        models = tuple(m for m in names() if m in SETTINGS and _live(m))
+        models = tuple(m for m in names() if _live(m))
     if stored is None:
         stored = tuple(m for m in names() if not _live(m))
-    ref = compare.reference_for("fig6_cr10", directory=directory, complete=True)
-    rcols, _ = cases.load("fig6_cr10", *ref, directory=directory)
-    centres = bands.band_centres(0.1, 5.0)
-    _, lref = bands.smooth_filter(rcols["f_nd"], rcols["H"], centres=centres)
-    out = {k: [] for k in COLUMNS}
-    labels = []
+    all_models = list(dict.fromkeys([*models, *stored]))
+    refs = {c: compare.case_reference(c, directory=directory) for c in case_names}
+    out: dict = {k: [] for k in COLUMNS}
+    labels, errors = [], []
+    hertz = {
+        (m, i): 100 * _hertz_load_error(m, n, cases.run_options(m, o))
+        for m in models
+        for i, (_, n, o) in enumerate(settings(m))
+    }
     from tqdm import tqdm
 
-    total = sum(len(SETTINGS[m]) for m in models)
-    with tqdm(total=total, desc="speed-accuracy", file=sys.stderr, disable=not progress) as bar:
-        for mi, model in enumerate(models):
-            for si, (label, n, opts) in enumerate(SETTINGS[model]):
-                h, t, npos = _filter_effect(model, n, opts)
-                _, lv = bands.smooth_filter(_f_nd(), h, centres=centres)
-                err = lv - lref
-                out["model_index"].append(mi)
-                out["setting_index"].append(si)
-                out["max_error_dB"].append(float(np.max(np.abs(err))))
-                out["rms_error_dB"].append(float(np.sqrt(np.mean(err**2))))
-                out["hertz_load_error_pct"].append(100 * _hertz_load_error(model, n, opts))
-                out["seconds_per_position"].append(t / npos)
-                labels.append(f"{model}: {label}")
+    total = len(case_names) * sum(len(settings(m)) for m in models)
+    bar = tqdm(total=total, desc="speed-accuracy", file=sys.stderr, disable=not progress)
+
+    def add(ci, mi, si, label, values, error=""):
+        for k in COLUMNS[3:]:
+            out[k].append(float(values.get(k, np.nan)))
+        out["case_index"].append(ci)
+        out["model_index"].append(mi)
+        out["setting_index"].append(si)
+        labels.append(label)
+        errors.append(error)
+
+    for ci, case in enumerate(case_names):
+        ref = refs[case]
+        runner = _RUNNERS[ref.kind]
+        for model in models:
+            mi = all_models.index(model)
+            for si, (label, n, opts) in enumerate(settings(model)):
+                try:
+                    values = runner(case, model, n, cases.run_options(model, opts), ref)
+                    err = ""
+                except ContactFilterError as exc:  # the model's own domain check
+                    values, err = {}, f"{type(exc).__name__}: {exc}"
+                values["hertz_load_error_pct"] = hertz[(model, si)]
+                add(ci, mi, si, f"{model}: {label}", values, err)
                 bar.update()
-    all_models = list(models)
-    for model in stored:
-        if model in all_models or model == ref[0]:
-            continue
-        rows = _stored_rows(model, lref, centres, Path(directory))
-        if not rows:
-            continue
-        mi = len(all_models)
-        all_models.append(model)
-        for si, (label, mx, rms, hz, t) in enumerate(rows):
-            out["model_index"].append(mi)
-            out["setting_index"].append(si)
-            out["max_error_dB"].append(mx)
-            out["rms_error_dB"].append(rms)
-            out["hertz_load_error_pct"].append(hz)
-            out["seconds_per_position"].append(t)
-            labels.append(label)
+        for model in stored:
+            mi = all_models.index(model)
+            for si, row in enumerate(_stored_rows(case, model, Path(directory))):
+                add(ci, mi, si, row.pop("label"), row)
+    bar.close()
     res = {k: np.asarray(v, dtype=float) for k, v in out.items()}
-    res["labels"] = labels
-    res["reference"] = "/".join(ref)
-    res["models"] = all_models
+    res.update(
+        labels=labels,
+        errors=errors,
+        cases=list(case_names),
+        kinds=[refs[c].kind for c in case_names],
+        models=all_models,
+        references={c: refs[c].summary for c in case_names},
+    )
     return res
 
 
 def store_results(
     res: dict, *, directory: Path = store.REFERENCE_DIR, wall_time_s: float = 0.0
 ) -> Path:
-    """Write the table of :func:`run` to ``speed_accuracy.csv`` (provenance sidecar)."""
-    cols = {k: res[k] for k in COLUMNS}
+    """Write the table of :func:`run` to ``speed_accuracy.csv`` (provenance sidecar).
+
+    Long layout, finite values only: one line per (row, metric) that has a value
+    (``row_index``, ``metric_index``, ``value``); the rows (case, model, setting, label,
+    error) and the metric names are in the sidecar's parameters. :func:`load` rebuilds
+    the table of :func:`run` (NaN where a metric does not apply)."""
+    metrics = list(COLUMNS[3:])
+    n = len(res["labels"])
+    ri, mi, val = [], [], []
+    for i in range(n):
+        for j, m in enumerate(metrics):
+            v = float(res[m][i])
+            if np.isfinite(v):
+                ri.append(i)
+                mi.append(j)
+                val.append(v)
+    rows = [
+        {
+            "case_index": int(res["case_index"][i]),
+            "model_index": int(res["model_index"][i]),
+            "setting_index": int(res["setting_index"][i]),
+            "label": res["labels"][i],
+            "error": res["errors"][i],
+        }
+        for i in range(n)
+    ]
     return store.write(
         STEM,
-        cols,
-        description="speed against accuracy, cosine CR 10 "
-        f"filter effect against {res['reference']}",
+        {"row_index": np.array(ri), "metric_index": np.array(mi), "value": np.array(val)},
+        description="speed against accuracy per case, every model at several settings "
+        "against the case's reference (validation.speed_accuracy); long layout: row, metric, "
+        "value",
         parameters={
-            "models": res["models"],
-            "labels": res["labels"],
-            "reference": res["reference"],
-            "settings": {
-                m: [
-                    lab
-                    for lab, mi in zip(res["labels"], res["model_index"], strict=True)
-                    if int(mi) == i
-                ]
-                for i, m in enumerate(res["models"])
-            },
+            "metrics": metrics,
+            "rows": rows,
+            **{k: res[k] for k in ("cases", "kinds", "models", "references")},
         },
         wall_time_s=wall_time_s,
         directory=directory,
@@ -249,25 +413,89 @@ def store_results(
 
 def load(*, directory: Path = store.REFERENCE_DIR) -> dict:
     """Read the stored table back in the form :func:`run` returns."""
-    cols, meta = store.read(STEM, directory=directory)
-    res = dict(cols)
-    res["labels"] = meta["parameters"]["labels"]
-    res["models"] = meta["parameters"]["models"]
-    res["reference"] = meta["parameters"]["reference"]
+    cols, meta = store.read(STEM, directory=directory, hint="python -m validation.speed_accuracy")
+    p = meta["parameters"]
+    if "rows" not in p:
+        raise store.ReferenceDataError(
+            f"{STEM} predates the per-case layout: run 'python -m validation.speed_accuracy'"
+        )
+    n = len(p["rows"])
+    res: dict = {k: np.array([r[k] for r in p["rows"]], dtype=float) for k in COLUMNS[:3]}
+    for m in p["metrics"]:
+        res[m] = np.full(n, np.nan)
+    for i, j, v in zip(cols["row_index"], cols["metric_index"], cols["value"], strict=True):
+        res[p["metrics"][int(j)]][int(i)] = v
+    res["labels"] = [r["label"] for r in p["rows"]]
+    res["errors"] = [r["error"] for r in p["rows"]]
+    for k in ("cases", "kinds", "models", "references"):
+        res[k] = p[k]
     return res
+
+
+def panels(res: dict) -> list[tuple[str, str, str, tuple[float, ...]]]:
+    """The chart's panels of a :func:`run` table: (case, metric column, axis label,
+    tolerance lines) per case, then the :data:`EXTRA_PANELS` of its kind."""
+    out = []
+    for case, k in zip(res["cases"], res["kinds"], strict=True):
+        metric, label = METRICS[k]
+        out.append((case, metric, label, TOLERANCES.get(metric, ())))
+        out += [(case, *extra) for extra in EXTRA_PANELS.get(k, ())]
+    return out
+
+
+def verdicts(res: dict) -> list[dict]:
+    """Where each model stops being good enough, per case of a :func:`run` table.
+
+    Returns
+    -------
+    list of dict
+        One per case: ``case``, ``metric`` (column), ``best`` (model -> its error at its
+        finest setting that has one: the model's own error once it no longer falls with
+        resolution), ``setting`` (model -> the label of that setting), and per tolerance
+        of :data:`TOLERANCES` ``within`` (tolerance -> the cheapest row meeting it:
+        (label, error, seconds per position), or None).
+    """
+    out = []
+    for ci, case in enumerate(res["cases"]):
+        metric = METRICS[res["kinds"][ci]][0]
+        sel = np.flatnonzero(res["case_index"] == ci)
+        err = res[metric][sel]
+        best, setting = {}, {}
+        for mi, model in enumerate(res["models"]):
+            rows = sel[(res["model_index"][sel] == mi) & np.isfinite(res[metric][sel])]
+            if rows.size:  # the finest setting with an error: the model's own error
+                k = rows[np.argmax(res["setting_index"][rows])]
+                best[model], setting[model] = float(res[metric][k]), res["labels"][k]
+        within = {}
+        for tol in TOLERANCES[metric]:
+            ok = sel[np.isfinite(err) & (err <= tol)]
+            if ok.size:
+                k = ok[np.argmin(res["seconds_per_position"][ok])]
+                within[tol] = (
+                    res["labels"][k],
+                    float(res[metric][k]),
+                    float(res["seconds_per_position"][k]),
+                )
+            else:
+                within[tol] = None
+        out.append(
+            {"case": case, "metric": metric, "best": best, "setting": setting, "within": within}
+        )
+    return out
 
 
 if __name__ == "__main__":
     t0 = time.perf_counter()
     res = run()
     print(store_results(res, wall_time_s=time.perf_counter() - t0))
-    for lab, e, r, h, t in zip(
-        res["labels"],
-        res["max_error_dB"],
-        res["rms_error_dB"],
-        res["hertz_load_error_pct"],
-        res["seconds_per_position"],
-        strict=True,
-    ):
-        print(f"{lab:32s} max {e:7.3f} dB  rms {r:7.3f} dB  Hertz {h:+8.4f} %  {t:.2e} s/pos")
+    for i, lab in enumerate(res["labels"]):
+        case = res["cases"][int(res["case_index"][i])]
+        print(
+            f"{case:20s} {lab:60.60s} band {res['max_error_dB'][i]:7.3f} dB  "
+            f"q {res['max_q_error_um'][i]:7.3g} um / {res['q_error_of_amplitude_pct'][i]:7.3g} %A"
+            f"  F {res['max_force_error_pct'][i]:7.3g} %  {res['seconds_per_position'][i]:.2e} s"
+            + (f"  {res['errors'][i]}" if res["errors"][i] else "")
+        )
+    for v in verdicts(res):
+        print(v)
     print("the chart is drawn by 'contact-filters report' (section: Speed against accuracy)")
