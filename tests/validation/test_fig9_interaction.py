@@ -42,3 +42,35 @@ def test_stored_results_are_sound():
     assert store.check(directory=f9.DIRECTORY) == []
     assert list(f9.load()) == [c[0] for c in f9.CASES]
     assert f9.status() in ("ok", "outdated")
+
+
+def test_corrugated_profile_refuses_a_wavelength_that_breaks_periodicity():
+    """A corrugation wavelength that does not divide the profile length shall be refused
+    (the band analysis needs a periodic profile), naming the parameter."""
+    import pytest
+
+    with pytest.raises(ValueError, match="wavelength must divide"):
+        f9.corrugated_profile(0.03, 25.0)
+
+
+def test_corrugated_profile_changes_only_the_cosine():
+    """The study's profile at another wavelength and level shall differ from the case's
+    by the two cosines only: the case's corrugation removed, the new one added."""
+    from filters.interaction.cases import CORRUGATION_LEVEL, CORRUGATION_WAVELENGTH
+
+    x, r0 = f9.corrugated_profile(CORRUGATION_WAVELENGTH, CORRUGATION_LEVEL)
+    _, r1 = f9.corrugated_profile(0.02, 30.0)
+    a0 = np.sqrt(2) * 1e-6 * 10 ** (CORRUGATION_LEVEL / 20)
+    a1 = np.sqrt(2) * 1e-6 * 10 ** (30.0 / 20)
+    expect = a1 * np.cos(2 * np.pi * x / 0.02) - a0 * np.cos(2 * np.pi * x / CORRUGATION_WAVELENGTH)
+    np.testing.assert_allclose(r1 - r0, expect, rtol=0, atol=1e-18)
+
+
+def test_stored_corrugation_study_is_sound():
+    """The stored corrugation study shall match its sidecar and hold every (wavelength,
+    level) of the study, each row either computed or flagged as failed."""
+    s = f9.load_study()
+    assert s["level_dB"].size == len(f9.STUDY_WAVELENGTHS) * len(f9.STUDY_LEVELS)
+    ok = s["failed"] == 0
+    assert np.all(np.isfinite(s["max_deviation_rail_dB"][ok]))
+    assert np.all(np.isnan(s["max_deviation_rail_dB"][~ok]))
