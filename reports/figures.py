@@ -27,6 +27,7 @@ __all__ = [
     "plot_fig2",
     "plot_fig9",
     "plot_speed_accuracy",
+    "plot_case_maps",
     "plot_stability_map",
 ]
 
@@ -193,8 +194,8 @@ def plot_fig8(path: Path, curves: dict, load_kN: float) -> Path:
     for model, (c, lv) in curves["levels"].items():
         ax.semilogx(c, lv, marker="o", ms=3, label=model)
     if curves["cosine"] is not None:
-        ref, c, lv = curves["cosine"]
-        ax.semilogx(c, lv, ":", color="k", label=f"cosine CR 10 ({ref.split('/')[0]})")
+        _, c, lv = curves["cosine"]
+        ax.semilogx(c, lv, ":", color="k", label="cosine CR 10 (reference)")
     ax.set_xlabel("f_ND = 2a/lambda (a on a flat rail)")
     ax.set_ylabel("filter effect [dB]")
     ax.set_title(f"Dipped joint filter effect, {load_kN:g} kN (seed Fig. 8 analogue)")
@@ -278,26 +279,86 @@ def plot_fig9(path: Path, results: dict[str, dict]) -> Path:
     return _save(fig, path)
 
 
-def plot_speed_accuracy(path: Path, res: dict) -> Path:
-    """Speed against accuracy from :func:`validation.speed_accuracy.load`: time per
-    position [s] against max band error [dB], one line per model (log-log)."""
+def plot_speed_accuracy(path: Path, res: dict, panels) -> Path:
+    """Speed against accuracy from :func:`validation.speed_accuracy.load`, one panel per
+    (case, metric) of ``panels`` (:func:`validation.speed_accuracy.panels`): time per
+    position [s] against the error, one line per model (log-log), the tolerance lines
+    dotted; a model whose line stops falling with resolution has met its own error."""
     plt = _pyplot()
-    fig, ax = plt.subplots()
-    for mi, model in enumerate(res["models"]):
-        sel = res["model_index"] == mi
-        ax.loglog(
-            res["seconds_per_position"][sel],
-            np.maximum(res["max_error_dB"][sel], 1e-3),
-            "-o",
-            ms=4,
-            label=model,
-        )
-    ax.axhline(1.0, color="grey", ls=":", lw=0.8)
-    ax.axhline(3.0, color="grey", ls="--", lw=0.8)
-    ax.set_xlabel("wall time per wheel position [s]")
-    ax.set_ylabel("max one-third-octave band error [dB]")
-    ax.set_title(f"Speed against accuracy (cosine CR 10, reference {res['reference']})")
-    ax.legend(fontsize=8)
+    n = len(panels)
+    cols = min(3, n)
+    rows = (n + cols - 1) // cols
+    fig, axes = plt.subplots(rows, cols, figsize=(4.6 * cols, 3.7 * rows), squeeze=False)
+    colours = {m: f"C{i % 10}" for i, m in enumerate(res["models"])}
+    for ax, (case, metric, label, lines) in zip(axes.ravel(), panels, strict=False):
+        ci = res["cases"].index(case)
+        for mi, model in enumerate(res["models"]):
+            sel = (res["case_index"] == ci) & (res["model_index"] == mi)
+            sel &= np.isfinite(res[metric]) & np.isfinite(res["seconds_per_position"])
+            if not sel.any():
+                continue
+            t = res["seconds_per_position"][sel]
+            order = np.argsort(res["setting_index"][sel])  # coarse to fine
+            ax.loglog(
+                t[order],
+                np.maximum(res[metric][sel][order], 1e-3),
+                "-o",
+                ms=3.5,
+                color=colours[model],
+                label=model,
+            )
+        for i, v in enumerate(lines):
+            ax.axhline(v, color="grey", ls=":" if i == 0 else "--", lw=0.9)
+        ax.set_title(case, fontsize=9)
+        ax.set_xlabel("wall time per wheel position [s]")
+        ax.set_ylabel(label)
+        ax.legend(fontsize=7)
+    for ax in axes.ravel()[n:]:
+        ax.set_visible(False)
+    fig.suptitle(
+        "Speed against accuracy per case, against the case's reference (finite elements "
+        "where stored; their own levels against their finest level)",
+        fontsize=9,
+    )
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def plot_case_maps(path: Path, maps: list[dict]) -> Path:
+    """Per-case stability maps from :func:`validation.stability.case_maps`: one panel per
+    case, a row per model and a column per band (or amplitude and side), coloured by
+    error class; a dot marks the cells whose reference is not the case's first one (a
+    declared finite-element gap)."""
+    from matplotlib.colors import ListedColormap
+
+    plt = _pyplot()
+    n = len(maps)
+    cols = 2
+    rows = (n + cols - 1) // cols
+    fig, axes = plt.subplots(rows, cols, figsize=(12, 2.1 * rows + 0.8), squeeze=False)
+    cmap = ListedColormap(["#4daf4a", "#ffd92f", "#e41a1c", "#6a3d9a", "#bdbdbd"])
+    for ax, m in zip(axes.ravel(), maps, strict=False):
+        ax.imshow(m["status"], cmap=cmap, vmin=-0.5, vmax=4.5, aspect="auto")
+        ax.grid(False)
+        first = m["first"]
+        for i in range(len(m["models"])):
+            for j in range(len(m["cells"])):
+                s = m["sources"][i, j]
+                if s and s != first:
+                    ax.plot(j, i, "k.", ms=3)
+        ax.set_yticks(range(len(m["models"])), m["models"], fontsize=7)
+        ax.set_xticks(range(len(m["cells"])), m["cells"], rotation=90, fontsize=5.5)
+        unit = "[%]" if m["unit"] == "pct" else "f_ND band"
+        ax.set_title(f"{m['case']} ({unit})", fontsize=8)
+    for ax in axes.ravel()[n:]:
+        ax.set_visible(False)
+    fig.suptitle(
+        "Per case against the reference: green <= 1 dB (1 %), yellow <= 3 dB (5 %), red "
+        "beyond, grey: no reference; a dot: the Boussinesq stand-in is used (in the band, or "
+        "on the dipped joint at the positions the FE does not hold: a declared FE gap)",
+        fontsize=8,
+    )
+    fig.tight_layout()
     return _save(fig, path)
 
 
@@ -314,15 +375,22 @@ def plot_stability_map(path: Path, res: dict) -> Path:
     col = [int(np.flatnonzero(fs == v)[0]) for v in res["f_nd"]]
     fig, axes = plt.subplots(1, len(models), figsize=(4.2 * len(models), 3.6), sharey=True)
     cmap = ListedColormap(["#4daf4a", "#ffd92f", "#e41a1c", "#6a3d9a", "#bdbdbd"])
+    refs = res.get("references", [])
+    first = res.get("first_reference", "")
+    idx = np.asarray(res.get("reference", np.zeros(res["cr"].size)), dtype=int)
+    stored_fe = np.array([bool(first) and refs[i] == first for i in idx], dtype=bool)
     for j, (ax, m) in enumerate(zip(np.atleast_1d(axes), models, strict=True)):
         grid = np.full((crs.size, fs.size), 4)
         for k in range(res["cr"].size):
             grid[row[k], col[k]] = res["status"][k, j]
         ax.imshow(grid, cmap=cmap, vmin=-0.5, vmax=4.5, aspect="auto", origin="upper")
+        ax.grid(False)
         for k in range(res["cr"].size):
             mark = ("x" if res["trough_lost"][k] else "") + ("2" if res["patches"][k] > 1 else "")
             if mark:
                 ax.text(col[k], row[k], mark, ha="center", va="center", fontsize=6)
+            if stored_fe[k]:
+                ax.plot(col[k] - 0.32, row[k] - 0.3, "k^", ms=2.5)
         ax.set_xticks(range(fs.size), [f"{v:.2g}" for v in fs], rotation=90, fontsize=6)
         ax.set_yticks(range(crs.size), [f"{v:g}" for v in crs])
         ax.set_xlabel("f_ND band")
@@ -330,7 +398,9 @@ def plot_stability_map(path: Path, res: dict) -> Path:
     np.atleast_1d(axes)[0].set_ylabel("curvature ratio")
     fig.suptitle(
         "Stability map: green <= 1 dB, yellow <= 3 dB, red > 3 dB, purple: model "
-        "error, grey: no reference; x trough lost, 2 several patches",
+        f"error, grey: no reference; x trough lost, 2 several patches; triangle: the "
+        f"reference is {first or 'the first reference'} (stored), elsewhere the "
+        "Boussinesq solver",
         fontsize=8,
     )
     return _save(fig, path)

@@ -160,23 +160,121 @@ def _times_from_files(directory: Path, model: str, level: str) -> list[float]:
     return out
 
 
-def _range_of_use(model, level, mine, acc, ranges) -> str:
+def _range_of_use(model, level, mine, ranges) -> str:
     if model in ranges:
         return ranges[model]
-    if mine:
-        ok1 = [r["case"] for r in mine if r["max_dB"] <= 1.0]
-        ok3 = [r["case"] for r in mine if 1.0 < r["max_dB"] <= 3.0]
+    fast = [r for r in mine if r["role"] == "model" and math.isfinite(r["max_dB"])]
+    if fast:
+        ok1 = [r["case"] for r in fast if r["max_dB"] <= 1.0]
+        ok3 = [r["case"] for r in fast if 1.0 < r["max_dB"] <= 3.0]
         return f"within 1 dB: {', '.join(ok1) or 'none'}; within 3 dB: {', '.join(ok3) or 'none'}"
-    if any(r["reference"] == f"{model}/{level}" for r in acc):
-        return "the reference of the rows above (no finer reference stored to check it)"
+    if any(r["role"] != "model" for r in mine):
+        return "a reference (its own rows: against the other references or its finer levels)"
     return "not measured yet (no reference stored)"
 
 
+#: Columns of a case's accuracy table, per case kind: (row key, title, format).
+_CASE_COLUMNS = {
+    "cosine": (
+        ("max_dB", "max band error [dB]", ".2f"),
+        ("rms_dB", "RMS band error [dB]", ".2f"),
+        ("q_error_of_amplitude_pct", "max |q - q_ref| / A [%]", ".3g"),
+    ),
+    "profile": (
+        ("max_dB", "max band error [dB]", ".2f"),
+        ("rms_dB", "RMS band error [dB]", ".2f"),
+        ("max_q_error_um", "max |q - q_ref| [um]", ".3g"),
+    ),
+    "amplitude": (("force_error_pct", "max |F/F_ref - 1| [%]", ".3g"),),
+}
+
+
+def _case_title(case: str) -> str:
+    from validation import cases
+
+    return f"{case}: {cases.CASES[case].description.split(':')[0]}"
+
+
+def accuracy_tables(ctx: Context) -> list[dict]:
+    """One accuracy table per case against its reference (finite elements where stored,
+    the Boussinesq solver in the declared gaps), every (model, level) stored as a row,
+    then the gaps with their measured figures."""
+    from validation import cases, compare, store
+
+    out = [
+        _text(
+            "Every model at every stored level against the case's reference, assembled per "
+            "band (cosine) or wheel position (dipped joint, Fig. 5) from the stored "
+            "references: the finite elements wherever they are stored and converged, the "
+            "Boussinesq solver (fine) only in the declared gaps listed below. The reference "
+            "column says which was used on how many bands or positions. The Boussinesq "
+            "rows are against the finite elements alone; the finite-element rows against "
+            "its own finest stored level (its convergence)."
+        )
+    ]
+    gaps = []
+    for case in cases.CASES:
+        k = compare.kind(case)
+        if k not in _CASE_COLUMNS:
+            continue
+        try:
+            ref = compare.case_reference(case, directory=ctx.directory)
+            rows = compare.case_rows(case, directory=ctx.directory)
+        except store.ReferenceDataError:
+            out.append(_missing(_case_title(case), _CMD_REFERENCE.format(case=case)))
+            continue
+        except Exception as exc:  # noqa: BLE001 - one case must not stop the page
+            ctx.notes.append(f"accuracy table {case}: {type(exc).__name__}: {exc}")
+            out.append(failed(f"Accuracy table {case}", exc))
+            continue
+        gaps += list(ref.gaps)
+        extra = _CASE_COLUMNS[k]
+        out += [
+            {"kind": "heading", "text": _case_title(case)},
+            _text(f"Reference: {ref.summary}.", cls="small"),
+            _table(
+                [
+                    "model",
+                    "level",
+                    "judged against",
+                    "compared",
+                    *(t for _, t, _ in extra),
+                    "time per position [s]",
+                ],
+                [
+                    [
+                        r["model"],
+                        r["level"],
+                        r["reference"],
+                        r["compared"],
+                        *(r[key] for key, _, _ in extra),
+                        r["seconds_per_position"],
+                    ]
+                    for r in rows
+                ],
+                "num",
+                formats=[None] * 4 + [f for _, _, f in extra] + [".2e"],
+                strong=[0],
+            ),
+        ]
+    if gaps:
+        out += [
+            {"kind": "heading", "text": "Where the finite elements are not the reference"},
+            _table(
+                ["case", "not used", "why", "where", "stand-in", "measured figure"],
+                [[g.case, g.reference, g.reason, g.where, g.stand_in, g.figure] for g in gaps],
+                "small",
+            ),
+        ]
+    return out
+
+
 def summary(ctx: Context) -> list[dict]:
-    """Accuracy against the reference per (model, case, reference), and per model: the
-    Hertz check, worst band error, time per position and recommended range of use."""
+    """Accuracy against the reference per case (:func:`accuracy_tables`), and per model:
+    the Hertz check, worst band error, time per position and recommended range of use."""
     from validation import compare
 
+    out = accuracy_tables(ctx)
     try:
         acc = compare.accuracy_table(directory=ctx.directory)
     except Exception as exc:  # noqa: BLE001
@@ -186,44 +284,6 @@ def summary(ctx: Context) -> list[dict]:
     by_model: dict[str, list[dict]] = {}
     for r in acc:
         by_model.setdefault(r["model"], []).append(r)
-    out = []
-    if acc:
-        keys = (
-            "model",
-            "case",
-            "reference",
-            "max_dB",
-            "rms_dB",
-            "force_error_pct",
-            "max_q_error_um",
-            "seconds_per_position",
-        )
-        out += [
-            {"kind": "heading", "text": "Accuracy against the reference, per case"},
-            _table(
-                [
-                    "model",
-                    "case",
-                    "reference",
-                    "max band error [dB]",
-                    "RMS band error [dB]",
-                    "max force error [%]",
-                    "max q error at the reference positions [um]",
-                    "time per position [s]",
-                ],
-                [[r[k] for k in keys] for r in acc],
-                "num",
-                formats=[None, None, None, ".2f", ".2f", ".2f", ".2f", ".2e"],
-            ),
-        ]
-    else:
-        out.append(
-            _missing(
-                "Accuracy against the reference (needs a Boussinesq-fine or FE-fine reference "
-                "per case)",
-                "contact-filters reference generate --model boussinesq --level fine",
-            )
-        )
     rows = []
     for model, level in compare.MODELS.items():
         stored = sorted(p.stem for p in ctx.directory.glob(f"*__{model}__{level}.csv"))
@@ -237,7 +297,7 @@ def summary(ctx: Context) -> list[dict]:
             )
         except Exception:  # noqa: BLE001 - hertz_smooth not stored for this model
             hertz = None
-        mine = by_model.get(model, [])
+        mine = [r for r in by_model.get(model, []) if r["level"] == level]
         t = [r["seconds_per_position"] for r in mine] or _times_from_files(
             ctx.directory, model, level
         )
@@ -250,8 +310,16 @@ def summary(ctx: Context) -> list[dict]:
                 hertz,
                 worst,
                 float(np.median(t)) if t else None,
-                _range_of_use(model, level, mine, acc, ranges),
+                _range_of_use(model, level, mine, ranges),
             ]
+        )
+    if not acc:
+        out.append(
+            _missing(
+                "Accuracy against the reference (needs a Boussinesq-fine or FE-fine reference "
+                "per case)",
+                "contact-filters reference generate --model boussinesq --level fine",
+            )
         )
     out += [
         {"kind": "heading", "text": "Per model"},
@@ -279,6 +347,52 @@ def summary(ctx: Context) -> list[dict]:
         ),
     ]
     return out
+
+
+def claims(ctx: Context) -> list[dict]:
+    """The seed's conclusions, each with our measured figure (:mod:`validation.claims`)."""
+    from validation import claims as cl
+
+    try:
+        rows = cl.table(directory=ctx.directory)
+    except Exception as exc:  # noqa: BLE001
+        ctx.notes.append(f"seed claims: {type(exc).__name__}: {exc}")
+        return [failed("Seed claims table", exc)]
+    n = sum(r["verdict"] == "reproduced" for r in rows)
+    return [
+        _text(
+            f"{n} of {len(rows)} claims reproduced. Each is measured from the stored data "
+            "against the case's reference (finite elements where stored) or the stored "
+            "Fig. 2 and Fig. 9 analogues, by the rule in the third column "
+            "(validation/claims.py); validation/test_seed_claims.py tests each one, the "
+            "contradicted ones as strict expected failures."
+        ),
+        _table(
+            [
+                "section",
+                "claim",
+                "seed's figure (our rule)",
+                "measured",
+                "against",
+                "verdict",
+                "why",
+            ],
+            [
+                [
+                    r["section"],
+                    r["claim"],
+                    r["seed"],
+                    r["measured"],
+                    r["reference"],
+                    r["verdict"],
+                    r["why"],
+                ]
+                for r in rows
+            ],
+            "small",
+            strong=[5],
+        ),
+    ]
 
 
 # --- seed figure analogues -----------------------------------------------------------------
@@ -454,61 +568,183 @@ def fig9(ctx: Context) -> list[dict]:
             cls="wide",
         )
     )
-    return out
+    return out + _corrugation_study(ctx, d)
 
 
-def _stored_chart(ctx, module, png, draw, caption, what, cls="fig") -> list[dict]:
-    import importlib
+def _corrugation_study(ctx: Context, d: Path) -> list[dict]:
+    """The corrugation study of the Fig. 9 analogue: why the corrugated rail follows the
+    quasi-static filter here, and what it takes to depart from it."""
+    from validation import claims as cl
+    from validation import fig9_interaction as f9
 
-    mod = importlib.import_module(f"validation.{module}")
-    cmd = f"python -m validation.{module}"
-    csv = ctx.directory / f"{mod.STEM}.csv"
-    if not csv.exists():
-        return [_missing(what, cmd)]
+    try:
+        s = f9.load_study(d)
+    except Exception:  # noqa: BLE001 - not stored yet
+        return [_missing("Corrugation study", f9.COMMAND)]
+    try:
+        why = cl.evaluate("fig9_corrugated", directory=ctx.directory).why
+    except Exception as exc:  # noqa: BLE001
+        why = f"(explanation not available: {type(exc).__name__}: {exc})"
+    rows = [
+        [
+            1e3 * s["wavelength_m"][i],
+            s["level_dB"][i],
+            1e6 * s["amplitude_m"][i],
+            s["curvature_ratio"][i],
+            s["f_nd"][i],
+            100 * s["loss_of_contact_a"][i],
+            100 * s["loss_of_contact_b"][i],
+            f"{s['min_force_ratio_b'][i]:.2f}-{s['max_force_ratio_b'][i]:.2f}"
+            if not s["failed"][i]
+            else "a model raised (contact beyond its window)",
+            s["max_deviation_force_dB"][i],
+            s["max_deviation_rail_dB"][i],
+            s["max_deviation_wheel_dB"][i],
+        ]
+        for i in range(s["level_dB"].size)
+    ]
     return [
-        ctx.figure(
-            png,
-            lambda p: draw(p, mod.load(directory=ctx.directory)),
-            [csv, _src(f"validation.{module}")],
-            caption,
-            what=what,
-            cls=cls,
-        )
+        {"kind": "heading", "text": "Why the corrugated rail follows the quasi-static filter"},
+        _text(why or "The corrugated case departs from the quasi-static filter here."),
+        _table(
+            [
+                "corrugation wavelength [mm]",
+                "level [dB re 1 um]",
+                "amplitude [um]",
+                "curvature ratio",
+                "f_ND",
+                "loss of contact (a) [%]",
+                "loss of contact (b) [%]",
+                "F/P0 range (b)",
+                "max deviation, force [dB]",
+                "rail [dB]",
+                "wheel [dB]",
+            ],
+            rows,
+            "num small",
+            formats=[".0f", ".0f", ".3g", ".3g", ".2f", ".2f", ".2f", None, ".2f", ".2f", ".2f"],
+        ),
+        _text(
+            "The corrugated case (140 km/h, 25 kN) with its 50 mm, 25 dB corrugation "
+            "replaced (validation.fig9_interaction.corrugation_study); deviation: the largest "
+            "|estimate - (L_q - L_r)| over the bands to 5 kHz.",
+            cls="small",
+        ),
     ]
 
 
-#: Charts of stored validation tables: section -> (validation module, png, figure
-#: function, caption, what, css class).
-_CHARTS = {
-    "speed": (
-        "speed_accuracy",
-        "speed_accuracy.png",
-        figures.plot_speed_accuracy,
-        "Wall time per wheel position against the largest one-third-octave band error of "
-        "the cosine CR 10 filter effect, each model at several resolutions.",
-        "Speed-accuracy chart",
-        "fig",
-    ),
-    "stability": (
-        "stability",
-        "stability_map.png",
-        figures.plot_stability_map,
-        "Band error of each model against the reference over curvature ratio and f_ND "
-        "band: green within 1 dB, yellow within 3 dB, red beyond.",
-        "Stability map",
-        "wide",
-    ),
-}
-
-
 def speed(ctx: Context) -> list[dict]:
-    """Speed against accuracy."""
-    return _stored_chart(ctx, *_CHARTS["speed"])
+    """Speed against accuracy per case: the chart (one panel per case) and where each
+    model stops being good enough."""
+    from validation import speed_accuracy as sa
+
+    csv = ctx.directory / f"{sa.STEM}.csv"
+    if not csv.exists():
+        return [_missing("Speed-accuracy chart", "python -m validation.speed_accuracy")]
+    try:
+        res = sa.load(directory=ctx.directory)
+    except Exception as exc:  # noqa: BLE001
+        ctx.notes.append(f"speed-accuracy table: {type(exc).__name__}: {exc}")
+        return [failed("Speed-accuracy chart", exc)]
+    if "cases" not in res:
+        return [
+            {
+                "kind": "note",
+                "text": "The stored speed-accuracy table predates the per-case layout: run",
+                "command": "python -m validation.speed_accuracy",
+            }
+        ]
+    panels = sa.panels(res)
+    out = [
+        ctx.figure(
+            "speed_accuracy.png",
+            lambda p: figures.plot_speed_accuracy(p, res, panels),
+            [csv, _src("validation.speed_accuracy")],
+            "Wall time per wheel position against the error, per case, each model at several "
+            "settings (samples per contact length, or its resolution option); dotted and "
+            "dashed: the tolerances. Fast models against the case's reference (finite "
+            "elements where stored); the finite-element levels against their finest stored "
+            "level. A line that flattens has reached the model's own error.",
+            what="Speed-accuracy chart",
+            cls="wide",
+        )
+    ]
+    rows = []
+    for v in sa.verdicts(res):
+        unit = "%" if v["metric"].endswith("pct") else "dB"
+        best = [f"{m}: {e:.3g} {unit}" for m, e in v["best"].items()]
+        within = []
+        for tol, hit in v["within"].items():
+            within.append(
+                f"{tol:g} {unit}: "
+                + (f"{hit[0]} ({hit[1]:.3g} {unit}, {hit[2]:.2e} s)" if hit else "none")
+            )
+        rows.append([v["case"], res["references"][v["case"]], best, within])
+    out += [
+        {"kind": "heading", "text": "Where each model stops being good enough"},
+        _table(
+            ["case", "reference", "each model at its finest setting", "cheapest within"],
+            rows,
+            "small",
+            strong=[0],
+        ),
+    ]
+    bad = [f"{lab}: {e}" for lab, e in zip(res["labels"], res["errors"], strict=True) if e]
+    if bad:
+        out.append(
+            _text(
+                "Settings that raised (the model's own domain check): " + "; ".join(bad),
+                cls="small",
+            )
+        )
+    return out
 
 
 def stability(ctx: Context) -> list[dict]:
-    """Stability map."""
-    return _stored_chart(ctx, *_CHARTS["stability"])
+    """Stability map over curvature ratio and f_ND, and the per-case maps against the
+    stored references."""
+    from validation import stability as st
+
+    out = []
+    csv = ctx.directory / f"{st.STEM}.csv"
+    if csv.exists():
+        out.append(
+            ctx.figure(
+                "stability_map.png",
+                lambda p: figures.plot_stability_map(p, st.load(directory=ctx.directory)),
+                [csv, _src("validation.stability")],
+                "Band error of each model against the reference over curvature ratio and "
+                "f_ND band: green within 1 dB, yellow within 3 dB, red beyond. Rows CR 10, 1 "
+                "and 0.3 use the stored reference of the Fig. 6 cases (finite elements where "
+                "stored, marked), the other rows the Boussinesq solver run live.",
+                what="Stability map",
+                cls="wide",
+            )
+        )
+    else:
+        out.append(_missing("Stability map", "python -m validation.stability"))
+    try:
+        maps = st.case_maps(directory=ctx.directory)
+    except Exception as exc:  # noqa: BLE001
+        ctx.notes.append(f"per-case stability maps: {type(exc).__name__}: {exc}")
+        return [*out, failed("Per-case stability maps", exc)]
+    if maps:
+        inputs = [*ctx.directory.glob("*__*__*.csv"), _src("validation.stability")]
+        out += [
+            {"kind": "heading", "text": "Per case, against the stored reference"},
+            ctx.figure(
+                "case_maps.png",
+                lambda p: figures.plot_case_maps(p, maps),
+                inputs,
+                "Every stored model per case against the case's reference: the bands of the "
+                "Fig. 6 cosines and the dipped joint (1 and 3 dB), crest and trough at every "
+                "Fig. 5 amplitude (1 % and 5 %). A dot marks a cell whose reference is the "
+                "Boussinesq stand-in (a declared finite-element gap).",
+                what="Per-case stability maps",
+                cls="wide",
+            ),
+        ]
+    return out
 
 
 # --- renders -------------------------------------------------------------------------------
@@ -750,6 +986,7 @@ def definitions(ctx: Context) -> list[dict]:
 #: Section id, title and the function that makes its blocks, in page order.
 SECTIONS: tuple[tuple[str, str, Callable[[Context], list[dict]]], ...] = (
     ("summary", "Summary: accuracy and cost of every model", summary),
+    ("claims", "Seed conclusions against our measurements", claims),
     ("renders", "Scenes: pyvista renders of the contact", renders),
     ("fig5", "Fig. 5 analogue: load against amplitude", fig5),
     ("fig6", "Fig. 6 analogues: cosine filter effect per curvature ratio", fig6),

@@ -73,7 +73,7 @@ def test_missing_data_gives_notes_not_a_crash(tmp_path):
         tmp_path / "out" / "index.html", progress=False, directory=empty, fields_dir=fields
     )
     text = _html(page)
-    for sid in ("fig5", "fig6", "fig8", "fig2", "fig9", "speed", "stability"):
+    for sid in ("summary", "fig5", "fig6", "fig8", "fig2", "fig9", "speed", "stability"):
         sec = text.split(f'<section id="{sid}">')[1].split("</section>")[0]
         assert "not generated yet: run <code>" in sec, sid
     assert "contact-filters reference generate --case fig6_cr10" in text
@@ -103,9 +103,10 @@ def _with_fake_reference(tmp_path):
 
 
 def test_summary_rows_carry_the_errors_against_the_reference(tmp_path):
-    """With a reference stored, each accuracy row shall show the model's max and RMS band
-    error: zero for a model compared with an identical copy of itself, and the banded
-    difference for another model."""
+    """With a reference stored, each case's table shall show each model's max and RMS band
+    error against it, naming the reference and how many bands it covers: zero for a model
+    compared with an identical copy of itself, the banded difference for another model;
+    and the seed-claims table shall be on the page."""
     ref = _with_fake_reference(tmp_path)
     fields = tmp_path / "fields"
     fields.mkdir()
@@ -113,15 +114,23 @@ def test_summary_rows_carry_the_errors_against_the_reference(tmp_path):
         tmp_path / "out" / "index.html", progress=False, directory=ref, fields_dir=fields
     )
     text = _html(page).split('<section id="renders">')[0]
-    assert "<td>window</td><td>fig6_cr10</td><td>boussinesq/fine</td><td>0.00</td>" in text
-    assert "<td>window</td><td>dipped_50kN</td><td>boussinesq/fine</td><td>0.00</td>" in text
-    m = compare.fig6_comparison("10", "mattress", directory=ref)
-    row = (
-        f"<td>mattress</td><td>fig6_cr10</td><td>boussinesq/fine</td>"
-        f"<td>{m.max_error_dB:.2f}</td><td>{m.rms_error_dB:.2f}</td>"
+    cr10 = text.split("fig6_cr10: cosine at curvature ratio 10")[1].split("<h3>")[0]
+    assert (
+        "<td><b>window</b></td><td>default</td><td>boussinesq/fine: 18 bands</td>"
+        "<td>18 bands, 55 f_ND points</td><td>0.00</td><td>0.00</td>" in cr10
     )
-    assert row in text
+    m = compare.fig6_comparison("10", "mattress", directory=ref)
+    assert (
+        f"<td><b>mattress</b></td><td>default</td><td>boussinesq/fine: 18 bands</td>"
+        f"<td>18 bands, 55 f_ND points</td><td>{m.max_error_dB:.2f}</td>"
+        f"<td>{m.rms_error_dB:.2f}</td>" in cr10
+    )
+    dipped = text.split("dipped_50kN: dipped joint")[1].split("<h3>")[0]
+    assert (
+        "<td><b>window</b></td><td>default</td><td>boussinesq/fine: 1659 positions</td>" in dipped
+    )
     assert "within 1 dB: " in text  # the range of use falls back on the per-case errors
+    assert '<section id="claims">' in text and "claims reproduced" in text
 
 
 def test_recommended_range_from_the_stability_map(tmp_path):
