@@ -689,7 +689,11 @@ def speed(ctx: Context) -> list[dict]:
             strong=[0],
         ),
     ]
-    bad = [f"{lab}: {e}" for lab, e in zip(res["labels"], res["errors"], strict=True) if e]
+    bad = [
+        f"{res['cases'][int(ci)]}, {lab}: {e}"
+        for ci, lab, e in zip(res["case_index"], res["labels"], res["errors"], strict=True)
+        if e
+    ]
     if bad:
         out.append(
             _text(

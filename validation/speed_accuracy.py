@@ -15,7 +15,7 @@ and converged, the Boussinesq solver only in the declared gaps):
 and the wall time per wheel position [s]. Settings come from each model's typed options
 (:func:`filters.models.options`), with no model named here:
 
-- a model with a ``resolution`` option: 1/8, 1/4, 1/2 and 1 times its default (the
+- a model with a numeric ``resolution`` option: 1/8, 1/4, 1/2 and 1 times its default (the
   Boussinesq solver: 4, 8, 16, 32 cells per Hertz semi-axis), on profiles of 160
   samples per contact length 2a;
 - any other model: profile samples per contact length 2a, :data:`SAMPLES_PER_CONTACT`
@@ -128,7 +128,8 @@ def settings(model: str) -> list[tuple[str, int, dict]]:
     ('20 samples/2a', 20, {})
     """
     opts = get_model(model).Options()
-    if "resolution" in {f.name for f in dataclasses.fields(opts)}:
+    res = getattr(opts, "resolution", None) if dataclasses.is_dataclass(opts) else None
+    if isinstance(res, int | float) and not isinstance(res, bool) and res > 0:
         return [
             (f"resolution {f * opts.resolution:g}", 160, {"resolution": f * opts.resolution})
             for f in RESOLUTION_FRACTIONS
@@ -452,8 +453,9 @@ def verdicts(res: dict) -> list[dict]:
         One per case: ``case``, ``metric`` (column), ``best`` (model -> its error at its
         finest setting that has one: the model's own error once it no longer falls with
         resolution), ``setting`` (model -> the label of that setting), and per tolerance
-        of :data:`TOLERANCES` ``within`` (tolerance -> the cheapest row meeting it:
-        (label, error, seconds per position), or None).
+        of :data:`TOLERANCES` ``within`` (tolerance -> the cheapest row meeting it, the
+        model of least registry cost at its coarsest such setting: (label, error,
+        measured seconds per position), or None).
     """
     out = []
     for ci, case in enumerate(res["cases"]):
@@ -470,7 +472,15 @@ def verdicts(res: dict) -> list[dict]:
         for tol in TOLERANCES[metric]:
             ok = sel[np.isfinite(err) & (err <= tol)]
             if ok.size:
-                k = ok[np.argmin(res["seconds_per_position"][ok])]
+                # cheapest: the model of least registry cost, at its coarsest such setting
+                # (measured times of sub-millisecond solves are noise)
+                k = min(
+                    ok,
+                    key=lambda i: (
+                        info(res["models"][int(res["model_index"][i])]).cost,
+                        res["setting_index"][i],
+                    ),
+                )
                 within[tol] = (
                     res["labels"][k],
                     float(res[metric][k]),

@@ -263,3 +263,23 @@ def test_stability_rows_use_the_stored_reference(partial_ref):
     lw = _levels("window", "fig6_cr10", c[fe])
     lm = _levels("mattress", "fig6_cr10", c[fe])
     assert_allclose(res["error_dB"][fe, 0], np.abs(lw - lm), atol=1e-9)
+
+
+def test_verdicts_pick_the_cheapest_model_meeting_each_tolerance():
+    """The verdicts shall give each model's error at its finest setting and, per
+    tolerance, the model of least registry cost at its coarsest setting meeting it."""
+    res = {
+        "cases": ["fig6_cr10"],
+        "kinds": ["cosine"],
+        "models": ["boussinesq", "window"],
+        "case_index": np.zeros(5),
+        "model_index": np.array([0, 0, 1, 1, 1]),
+        "setting_index": np.array([0, 1, 0, 1, 2]),
+        "max_error_dB": np.array([2.0, 0.1, 4.0, 2.5, 2.6]),
+        "seconds_per_position": np.array([0.01, 0.05, 1e-4, 2e-4, 1e-4]),
+        "labels": ["b0", "b1", "w0", "w1", "w2"],
+    }
+    (v,) = speed_accuracy.verdicts(res)
+    assert v["best"] == {"boussinesq": 0.1, "window": 2.6}
+    assert v["within"][3.0][0] == "w1"  # window is cheaper than boussinesq; w0 misses 3 dB
+    assert v["within"][1.0][0] == "b1"
