@@ -163,6 +163,9 @@ for _entry in (
     ModelInfo(
         "boussinesq", "filters.boussinesq", "Boussinesq", False, "several", True, False, 0.02
     ),
+    ModelInfo(
+        "elastic_line", "filters.elastic_line", "elastic line", True, "one", False, False, 1e-4
+    ),
 ):
     register(_entry)
 del _entry

@@ -1,0 +1,226 @@
+"""Speed of the elastic line model against the Boussinesq sweep, and its per-step cost in a
+time-domain model (issue 17).
+
+1. Dipped joint (seed Eq. 16, h = 3 mm, l = 0.5 m; the reference case's grid, dx = a/80,
+   :func:`validation.cases.dipped_profile`) at 25, 50 and 100 kN: ``n_positions``
+   consecutive wheel positions (a/8 apart) centred on the cusp, where the contact splits
+   in two, solved at constant load by both models in the same run, one core:
+   :func:`filters.boussinesq.equivalent_roughness` at its fine level (resolution 32, the
+   level of ``validation/reference/dipped_*__boussinesq__fine``) and
+   :func:`filters.elastic_line.equivalent_roughness` at its defaults (best of
+   ``repeats``). Printed: seconds per position of each, their ratio (target >= 100), the
+   largest |q difference| on those positions, and the elastic line's cost per position
+   over the whole case (2089 / 1659 / 1317 positions, |x_c| <= 0.55 m).
+2. Time domain: the compiled per-step force F(delta, x_c)
+   (:func:`filters._elastic_line_kernels.force_at`, warm-started, strips moving with the
+   wheel, raw roughness) called four times per step as a fourth-order Runge-Kutta loop
+   does, at the interaction's default step rate 40 kHz, for the interaction's cases
+   (:func:`filters.interaction.case_profile`: block-braked wheel at 100 km/h, corrugated
+   rail at 140 km/h, dipped joint at 100 km/h; 25 kN). The approach follows the
+   quasi-static approach along the path plus 10 % of delta0 at 300 Hz, and each stage
+   differs slightly, so no evaluation is a repeat. Printed: seconds per evaluation and
+   the real-time factor 1 / (4 x 40 kHz x cost) (>= 1 is real time).
+
+Run ``python -m validation.benchmarks.bench_elastic_line`` (or call :func:`run`).
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+import os
+import time
+
+import numpy as np
+
+__all__ = ["run", "dipped_speed", "time_domain_speed"]
+
+
+def _one_core():
+    cpus = os.sched_getaffinity(0)
+    os.sched_setaffinity(0, {min(cpus)})
+    return cpus
+
+
+def dipped_speed(load: float, *, n_positions: int = 30, repeats: int = 3) -> dict:
+    """Both models on ``n_positions`` consecutive dipped-joint positions at ``load`` [N].
+
+    Returns
+    -------
+    dict
+        ``boussinesq_s_per_position``, ``elastic_line_s_per_position`` [s], ``ratio``,
+        ``max_q_difference_m`` [m], ``whole_case_s_per_position`` [s] (elastic line over
+        every position of the case), ``positions``.
+    """
+    from filters import boussinesq, elastic_line
+    from filters.scene import Scene
+    from validation import cases
+
+    scene = Scene(wheel_radius=0.46, load=load)
+    x, r, positions = cases.dipped_profile(scene)
+    mid = int(np.argmin(np.abs(positions)))
+    lo = max(mid - n_positions // 2, 0)
+    block = positions[lo : lo + n_positions]
+    far = positions[:2]  # warm-up, not timed (numba compile or cache load, FFT plans)
+    elastic_line.equivalent_roughness(scene, x, r, positions=far)
+    boussinesq.equivalent_roughness(scene, x, r, positions=far, resolution=32.0)
+
+    t0 = time.perf_counter()
+    q_b = boussinesq.equivalent_roughness(scene, x, r, positions=block, resolution=32.0)
+    t_b = (time.perf_counter() - t0) / block.size
+    t_e = math.inf
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        q_e = elastic_line.equivalent_roughness(scene, x, r, positions=block)
+        t_e = min(t_e, (time.perf_counter() - t0) / block.size)
+    t0 = time.perf_counter()
+    elastic_line.equivalent_roughness(scene, x, r, positions=positions)
+    t_all = (time.perf_counter() - t0) / positions.size
+    return {
+        "load_N": load,
+        "positions": int(block.size),
+        "boussinesq_s_per_position": t_b,
+        "elastic_line_s_per_position": t_e,
+        "ratio": t_b / t_e,
+        "max_q_difference_m": float(np.max(np.abs(q_e - q_b))),
+        "whole_case_positions": int(positions.size),
+        "whole_case_s_per_position": t_all,
+    }
+
+
+@functools.cache
+def _stage_loop():
+    """The compiled stage loop (numba imported, and the kernel compiled, on first use)."""
+    from numba import njit
+
+    from filters import _elastic_line_kernels as kernels
+
+    force_at = kernels.force_at
+
+    @njit(cache=True)
+    def loop(r, dx, xstart, speed, dt, nsteps, dqs, d0, args, out):
+        """Four force evaluations per step, as a classical Runge-Kutta loop makes them
+        (stages at t, t + dt/2 twice, t + dt); approach dqs (on the half-step grid) plus
+        10 % of d0 at 300 Hz, the stages a little apart."""
+        m = 0
+        for i in range(nsteps):
+            for s, half in ((0, 0), (1, 1), (2, 1), (3, 2)):
+                t = (i + 0.5 * half) * dt
+                d = dqs[2 * i + half] + 0.1 * d0 * math.sin(2.0 * math.pi * 300.0 * t)
+                d += 1e-4 * d0 * s
+                f, fl = force_at(r, dx, xstart + speed * t, d, *args)
+                out[m] = f
+                m += 1
+        return m
+
+    return loop
+
+
+def time_domain_speed(
+    name: str, *, steps: int = 2000, sample_rate: float = 40e3, warmup: int = 40
+) -> dict:
+    """Per-evaluation cost of the compiled per-step force on interaction case ``name``.
+
+    Returns
+    -------
+    dict
+        ``s_per_evaluation`` [s], ``real_time_factor`` (1 / (4 sample_rate cost)),
+        ``evaluations``, the force range [N], speed [m/s], load [N].
+    """
+    from filters import elastic_line
+    from filters.interaction import case_profile
+    from filters.scene import Scene
+
+    c = case_profile(name, duration=(steps + warmup + 2) / sample_rate + 0.02)
+    scene = Scene(load=c.load)
+    a = scene.semi_length
+    x0 = c.x[0] + 3.5 * a
+    dt = 1.0 / sample_rate
+    t_stage = np.arange(2 * (steps + warmup) + 1) * 0.5 * dt  # the half-step grid
+    path = x0 + c.speed * t_stage
+    # the quasi-static approach along the path (what the dynamics oscillate about)
+    res = elastic_line.DEFAULT_RESOLUTION  # the per-step kernel does not raise N
+    d_qs = elastic_line.solve(
+        scene, c.x, c.r, positions=path, resolution=res, max_resolution=res
+    ).approach
+    tdc = elastic_line.TimeDomainContact(scene, c.x, c.r, resolution=res)
+
+    args = tdc.kernel_arguments()
+    out = np.empty(4 * (steps + warmup))
+    xs = x0 - c.x[0]
+    loop = _stage_loop()
+    loop(c.r, tdc.dx, xs, c.speed, dt, warmup, d_qs, scene.approach, args, out)
+    t0 = time.perf_counter()
+    m = loop(
+        c.r,
+        tdc.dx,
+        xs + c.speed * warmup * dt,
+        c.speed,
+        dt,
+        steps,
+        d_qs[2 * warmup :],
+        scene.approach,
+        args,
+        out,
+    )
+    per = (time.perf_counter() - t0) / m
+    return {
+        "case": name,
+        "speed_m_s": c.speed,
+        "load_N": c.load,
+        "sample_rate_Hz": sample_rate,
+        "evaluations": m,
+        "s_per_evaluation": per,
+        "real_time_factor": 1.0 / (4.0 * sample_rate * per),
+        "force_min_N": float(out[:m].min()),
+        "force_max_N": float(out[:m].max()),
+    }
+
+
+def run(
+    *,
+    loads=(25e3, 50e3, 100e3),
+    n_positions: int = 30,
+    repeats: int = 3,
+    time_domain_steps: int = 2000,
+    time_domain_cases=("block_braked", "corrugated", "dipped_joint"),
+) -> dict:
+    """Both parts of the benchmark on one core; returns {"dipped": [...], "time_domain": [...]}."""
+    cpus = _one_core()
+    try:
+        dipped = [dipped_speed(ld, n_positions=n_positions, repeats=repeats) for ld in loads]
+        td = [time_domain_speed(n, steps=time_domain_steps) for n in time_domain_cases]
+    finally:
+        os.sched_setaffinity(0, cpus)
+    return {"dipped": dipped, "time_domain": td}
+
+
+def main() -> None:
+    out = run()
+    print("elastic line vs Boussinesq (fine, resolution 32) on the dipped joint, one core")
+    print("  load    positions  Boussinesq [ms/pos]  elastic line [us/pos]  ratio  max|dq| [um]")
+    for d in out["dipped"]:
+        print(
+            f"  {d['load_N'] / 1e3:5.0f} kN {d['positions']:6d}  "
+            f"{d['boussinesq_s_per_position'] * 1e3:14.2f}  "
+            f"{d['elastic_line_s_per_position'] * 1e6:18.1f}  {d['ratio']:9.0f}  "
+            f"{d['max_q_difference_m'] * 1e6:10.4f}"
+        )
+        print(
+            f"           whole case: {d['whole_case_positions']} positions, "
+            f"{d['whole_case_s_per_position'] * 1e6:.1f} us/position"
+        )
+    ok = all(d["ratio"] >= 100 for d in out["dipped"])
+    print(f"  target >= 100 x faster per position: {'met' if ok else 'NOT met'}")
+    print("time domain: compiled force per RK4 stage (4 per step) at 40 kHz, one core")
+    for t in out["time_domain"]:
+        print(
+            f"  {t['case']:13s} {t['speed_m_s'] * 3.6:5.0f} km/h: "
+            f"{t['s_per_evaluation'] * 1e6:8.1f} us/evaluation -> real-time factor "
+            f"{t['real_time_factor']:.3f} (force {t['force_min_N'] / 1e3:.1f}.."
+            f"{t['force_max_N'] / 1e3:.1f} kN)"
+        )
+
+
+if __name__ == "__main__":
+    main()
