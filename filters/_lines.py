@@ -1,6 +1,6 @@
 """Profile preparation (and the linear force) shared by the line models.
 
-The line models are :mod:`filters.window`, :mod:`filters.mattress` and
+The line models are :mod:`filters.window`, :mod:`filters.mattress`, :mod:`filters.elastic_line` and
 :mod:`filters.remington`.
 
 A line model sees one roughness line. Given several lateral lines it takes the one

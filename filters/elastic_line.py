@@ -127,11 +127,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import _elastic_line_kernels as _k
+from . import _lines
 from . import _validate as v
 from .errors import ContactEdgeError, ConvergenceError
-from .mattress import _prepare  # the profile and positions checks of a line model
 from .scene import Scene
-from .window import _check_scene
 
 __all__ = [
     "DEFAULT_RESOLUTION",
@@ -502,7 +501,7 @@ def parameters(scene: Scene, *, resolution: float = DEFAULT_RESOLUTION) -> Elast
     >>> round(p.kappa * s.contact_modulus / 0.46, 9), round(s.semi_length / p.strip_length, 6)
     (1.0, 8.5)
     """
-    scene = _check_scene(scene)
+    scene = v.scene(scene)
     res = v.in_range("resolution", resolution, 4.0, 128.0, closed=True)
     a, b, p0 = scene.semi_length, scene.semi_width, scene.load
     return ElasticLineParameters(
@@ -602,7 +601,7 @@ def resolution_for(
     >>> resolution_for(s, x, 1e-6 * np.cos(2 * np.pi * x / (0.4 * s.semi_length)))
     20.0
     """
-    scene = _check_scene(scene)
+    scene = v.scene(scene)
     res = v.in_range("resolution", resolution, 4.0, 128.0, closed=True)
     cap = v.in_range("max_resolution", max_resolution, 4.0, 128.0, closed=True)
     x, r, dx = v.profile(x, r)
@@ -845,7 +844,7 @@ def solve(
     >>> round(float(res.contact_end[0] / s.semi_length), 3)
     1.0
     """
-    scene = _check_scene(scene)
+    scene = v.scene(scene)
     _check_mode(mode)
     opts = Options(
         resolution=resolution,
@@ -854,7 +853,15 @@ def solve(
         tol=tol,
         max_iter=max_iter,
     )
-    x, r, dx, pos = _prepare(scene, x, r, positions, lateral, opts.window)
+    x, r, dx, pos = _lines.prepare(
+        scene,
+        x,
+        r,
+        positions,
+        lateral,
+        opts.window * scene.semi_length,
+        note=f" (window = {opts.window:g})",
+    )
     return _run(scene, x, r, dx, pos, mode, opts)
 
 
@@ -1051,7 +1058,7 @@ def line_load(
     >>> bool(abs(ll.line_load.max() / w0 - 1) < 2e-3)
     True
     """
-    scene = _check_scene(scene)
+    scene = v.scene(scene)
     _check_mode(mode)
     opts = Options(
         resolution=resolution,
@@ -1067,7 +1074,7 @@ def line_load(
         half = (MAX_WINDOW + 1.0) * scene.semi_length
         x = xc + np.linspace(-half, half, 2 * math.ceil(half / (0.05 * scene.semi_length)) + 1)
         r = np.zeros(x.size)
-    x, r, dx, pos = _prepare(scene, x, r, [xc], None, opts.window)
+    x, r, dx, pos = _lines.prepare(scene, x, r, [xc], None, opts.window * scene.semi_length)
     res = _run(scene, x, r, dx, pos, mode, opts)
     par = parameters(scene, resolution=res.resolution)
     half = _strips(scene, par, float(res.window[0]))
@@ -1162,7 +1169,7 @@ class TimeDomainContact:
         tol: float = 1e-8,
         max_iter: int = 60,
     ) -> None:
-        self.scene = _check_scene(scene)
+        self.scene = v.scene(scene)
         self.options = Options(resolution=resolution, window=window, tol=tol, max_iter=max_iter)
         x, r, dx = v.profile(x, r)
         v.sampling(dx, scene.semi_length)

@@ -88,6 +88,11 @@ CONTRACT: dict[str, Contract] = {
     # pixelated contact moves with the cells on its edge: one ring of cells, 1/res = 3.1 %
     # (9e-4 measured); h = 1e-3 delta0 adds a second-order 2.5e-4.
     "boussinesq": Contract(1e-4, 1e-4, 1e-3, 1.0, 1.0 / 32.0),
+    # Strips of a/(N + 1/2), N = 8: the smooth load and approach err by O(N^-2) (module
+    # docstring: 5.7e-4 in load, fitted order 1.98; 3.8e-4 delta0 and 5.7e-4 measured here;
+    # bound 1e-3). The discrete load-approach law is Hertz's to the same relative order,
+    # so its slope is K to about 1e-3 (0.99997 measured); h = 1e-3 delta0 as above.
+    "elastic_line": Contract(1e-3, 1e-3, 1e-3, 1.0, 1e-3),
     # Coarse FE (resolution 2): measured 3.5e-3 delta0 in q and 5.1e-3 in F on the smooth
     # rail (the stored coarse references are finer); bound 1 %. With two elements per a
     # a node entering contact steps the slope, so the lift is 5 % delta0 (its second-order
