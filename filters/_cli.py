@@ -23,11 +23,20 @@ the snake_case ones that are options of the command are rewritten as the option
 (``sample_rate`` -> ``--sample-rate``, "pass resample=True" -> "pass --resample").
 
 Typed options (:func:`real`, :func:`positive`, :func:`in_range`, :func:`integer`,
-:func:`real_list`) refuse a bad value while the command line is parsed, so that argparse
-names the option. Output folders are checked before any work (:func:`check_output_dir`)
-and written through :class:`StagedOutput`: the files go to a hidden folder beside the
-target and are moved into it only when the command succeeds, so a failed command leaves
-the output folder absent or unchanged.
+:func:`real_list`, :func:`quantity`, :func:`quantity_list`, :func:`speed`) refuse a bad
+value while the command line is parsed, so that argparse names the option.
+
+Quantities with a unit (:func:`quantity`): one way in every command. A value is a number
+with an optional unit written after it, ``920mm``, ``0.92m``, ``50kN``, ``100km/h`` (a
+space between is allowed: ``"100 km/h"``); a bare number is in the SI unit of the option
+(m, N, m/s), as it always was. A bare speed above :data:`MAX_BARE_SPEED` (350 km/h, the
+fastest service speed) is refused: ``--speed 100`` would be 360 km/h, and is almost
+certainly 100 km/h written without its unit (:func:`speed`).
+
+Output folders are checked before any work (:func:`check_output_dir`) and written
+through :class:`StagedOutput`: the files go to a hidden folder beside the target and are
+moved into it only when the command succeeds, so a failed command leaves the output
+folder absent or unchanged.
 """
 
 from __future__ import annotations
@@ -49,6 +58,7 @@ __all__ = [
     "OptionError",
     "Parser",
     "run_guarded",
+    "exit_status",
     "guarded",
     "add_debug",
     "real",
@@ -56,6 +66,14 @@ __all__ = [
     "in_range",
     "integer",
     "real_list",
+    "Quantity",
+    "QUANTITY_UNITS",
+    "MAX_BARE_SPEED",
+    "quantity",
+    "quantity_list",
+    "speed",
+    "LONG_RUN_SECONDS",
+    "format_seconds",
     "check_input_file",
     "check_output_dir",
     "StagedOutput",
@@ -147,6 +165,19 @@ def run_guarded(handler: Callable[[argparse.Namespace], int], args: argparse.Nam
         return 1
 
 
+def exit_status(exc: BaseException) -> int:
+    """The exit status :func:`run_guarded` gives an exception (module docstring): 2 for a
+    user error, 1 for a solver that did not converge, out of memory or a bug, 130 for an
+    interruption."""
+    if isinstance(exc, KeyboardInterrupt):
+        return 130
+    if isinstance(exc, ConvergenceError):
+        return 1
+    if isinstance(exc, ValueError | ContactFilterError | OSError):
+        return 2
+    return 1
+
+
 def guarded(handler: Callable[[argparse.Namespace], int]) -> Callable[[argparse.Namespace], int]:
     """``handler`` run under :func:`run_guarded` (a command's ``_run``)."""
 
@@ -236,6 +267,137 @@ def real_list(text: str) -> list[float]:
         raise argparse.ArgumentTypeError(
             f"expected comma-separated finite numbers, got {text!r}"
         ) from None
+
+
+#: Units of the quantities a command accepts written after the value: factor to SI. The
+#: first unit of each kind is the SI one, that of a bare number.
+QUANTITY_UNITS: dict[str, dict[str, float]] = {
+    "length": {"m": 1.0, "cm": 1e-2, "mm": 1e-3, "um": 1e-6},
+    "force": {"N": 1.0, "kN": 1e3},
+    "speed": {"m/s": 1.0, "km/h": 1.0 / 3.6},
+}
+
+#: Fastest plausible speed given as a bare number [m/s]: 350 km/h, the fastest service
+#: speed of high-speed lines; a bare number above it is refused (module notes).
+MAX_BARE_SPEED = 350.0 / 3.6
+
+_QUANTITY = re.compile(r"^\s*([+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?)\s*([^\d\s].*?)?\s*$")
+
+
+class Quantity(float):
+    """A value in SI units that remembers the unit it was written in (``unit``; None for a
+    bare number, which is in the SI unit)."""
+
+    unit: str | None
+
+    def __new__(cls, value: float, unit: str | None = None):
+        obj = super().__new__(cls, value)
+        obj.unit = unit
+        return obj
+
+
+#: Other spellings of the units of :data:`QUANTITY_UNITS`.
+_UNIT_ALIASES = {"kmh": "km/h", "kph": "km/h", "µm": "um", "μm": "um"}
+
+#: An example value of each kind, for the messages.
+_EXAMPLE = {"length": "920mm", "force": "50kN", "speed": "100km/h"}
+
+
+def _unit_factor(kind: str, unit: str) -> tuple[str, float]:
+    units = QUANTITY_UNITS[kind]
+    unit = _UNIT_ALIASES.get(unit.lower(), unit)
+    for name, factor in units.items():
+        if unit.lower() == name.lower():
+            return name, factor
+    raise argparse.ArgumentTypeError(
+        f"unknown unit {unit!r}; write the value with one of {', '.join(units)} "
+        f"(e.g. {_EXAMPLE[kind]}), or a bare number in {next(iter(units))}"
+    )
+
+
+def _parse_quantity(text: str, kind: str) -> Quantity:
+    m = _QUANTITY.match(text)
+    if m is None:
+        try:
+            float(text)
+        except ValueError:
+            pass
+        else:  # nan, inf
+            raise argparse.ArgumentTypeError(f"must be a finite number, got {text!r}")
+        si = next(iter(QUANTITY_UNITS[kind]))
+        raise argparse.ArgumentTypeError(
+            f"expected a number with an optional unit ({', '.join(QUANTITY_UNITS[kind])}; "
+            f"bare: {si}), got {text!r}"
+        )
+    value = _number(m.group(1))
+    if m.group(2) is None:
+        return Quantity(value)
+    unit, factor = _unit_factor(kind, m.group(2).strip())
+    return Quantity(value * factor, unit)
+
+
+def quantity(kind: str, *, allow_zero: bool = False) -> Callable[[str], Quantity]:
+    """A finite value > 0 of ``kind`` ("length", "force", "speed"), with an optional unit
+    (:data:`QUANTITY_UNITS`), returned in SI units as a :class:`Quantity`."""
+    si = next(iter(QUANTITY_UNITS[kind]))
+
+    def parse(text: str) -> Quantity:
+        q = _parse_quantity(text, kind)
+        if q < 0 or (q == 0 and not allow_zero):
+            raise argparse.ArgumentTypeError(
+                f"must be {'>= 0' if allow_zero else '> 0'} [{si}], got {text!r}"
+            )
+        return q
+
+    parse.__name__ = "quantity"
+    return parse
+
+
+def quantity_list(kind: str) -> Callable[[str], list[Quantity]]:
+    """Comma-separated values of :func:`quantity` (each with its own unit or none), at
+    least one, each once."""
+    one = quantity(kind)
+
+    def parse(text: str) -> list[Quantity]:
+        fields = [t.strip() for t in text.replace(";", ",").split(",") if t.strip()]
+        if not fields:
+            raise argparse.ArgumentTypeError(f"expected comma-separated values, got {text!r}")
+        values = [one(t) for t in fields]
+        if len({float(q) for q in values}) != len(values):
+            raise argparse.ArgumentTypeError(f"lists a value more than once: {text!r}")
+        return values
+
+    parse.__name__ = "quantity list"
+    return parse
+
+
+def speed(text: str) -> Quantity:
+    """A train speed > 0 in m/s, or with its unit (``100km/h``, ``27.8m/s``).
+
+    A bare number above :data:`MAX_BARE_SPEED` is refused: it is faster than any train in
+    service, and almost certainly a speed in km/h written without its unit.
+    """
+    v = quantity("speed")(text)
+    if v.unit is None and v > MAX_BARE_SPEED:
+        raise argparse.ArgumentTypeError(
+            f"a bare number is m/s, and {text} m/s = {3.6 * v:.4g} km/h is faster than any "
+            f"train in service ({3.6 * MAX_BARE_SPEED:.0f} km/h); write the unit: "
+            f"{text}km/h, or {text}m/s if you mean it"
+        )
+    return v
+
+
+#: A run expected to take longer than this [s] is announced with a warning first.
+LONG_RUN_SECONDS = 600.0
+
+
+def format_seconds(seconds: float) -> str:
+    """A duration for a message: ``"12 s"``, ``"3.5 min"``, ``"2.1 h"``."""
+    if seconds < 90:
+        return f"{seconds:.2g} s"
+    if seconds < 5400:
+        return f"{seconds / 60:.2g} min"
+    return f"{seconds / 3600:.2g} h"
 
 
 # --- files and folders ------------------------------------------------------------------

@@ -31,6 +31,7 @@ __all__ = [
     "banded_cosine_filter_effect",
     "load_versus_amplitude",
     "ProfileRun",
+    "profile_positions",
     "run_profile",
 ]
 
@@ -322,6 +323,38 @@ class ProfileRun:
     extra: dict = field(default_factory=dict)
 
 
+def profile_positions(scene: Scene, x, *, margin: float | None = None) -> np.ndarray:
+    """The wheel-centre positions of :func:`run_profile`: every sample of ``x`` [m] at
+    least ``margin`` [m] (default 3a) inside the profile ends, at least 16 of them.
+
+    Examples
+    --------
+    >>> s = Scene(load=50e3)
+    >>> x = np.arange(1001) * 1e-3
+    >>> xc = profile_positions(s, x, margin=0.1)
+    >>> xc.size, float(xc[0])
+    (801, 0.1)
+    """
+    x, _ = v.uniform_grid("x", x)
+    a = scene.semi_length
+    margin = 3.0 * a if margin is None else v.positive("margin", margin)
+    keep = (x >= x[0] + margin - 1e-12) & (x <= x[-1] - margin + 1e-12)
+    if keep.sum() < 16:
+        raise ValueError(
+            f"profile too short: {x[-1] - x[0]:.4g} m leaves {int(keep.sum())} wheel positions "
+            f"after a margin of {margin:.4g} m at each end; at least 16 are needed"
+        )
+    return x[keep]
+
+
+def _bands_below(
+    centres: np.ndarray, axis: str, speed, semi_length, max_wavenumber: float
+) -> np.ndarray:
+    """The band centres whose upper wavenumber edge is at most ``max_wavenumber`` [1/m]."""
+    _, upper = bands.band_wavenumber_edges(centres, axis=axis, speed=speed, semi_length=semi_length)
+    return centres[upper <= max_wavenumber * (1.0 + 1e-9)]
+
+
 def run_profile(
     scene: Scene,
     x,
@@ -334,6 +367,7 @@ def run_profile(
     margin: float | None = None,
     questions: Sequence[str] = ("load", "approach"),
     options: dict[str, dict] | None = None,
+    max_wavenumber: float | None = None,
 ) -> list[ProfileRun]:
     """Run several contact models on one profile and band their filter effect.
 
@@ -356,6 +390,11 @@ def run_profile(
         whose plateau is at r = h); its column is NaN when not asked.
     options : dict of dict, optional
         Per-model keyword options.
+    max_wavenumber : float or None
+        Leave out the bands whose upper wavenumber edge is above this [1/m] > 0 (a
+        profile refined from a coarser measurement, :func:`filters.roughness.refine`,
+        resolves only the bands of the measurement: 1 / (4 dx) of its spacing dx).
+        None: every band the positions resolve.
 
     Returns
     -------
@@ -368,14 +407,21 @@ def run_profile(
         )
     x, r, dx = v.profile(x, r, lateral=lateral)
     a = scene.semi_length
-    margin = 3.0 * a if margin is None else v.positive("margin", margin)
-    keep = (x >= x[0] + margin - 1e-12) & (x <= x[-1] - margin + 1e-12)
-    if keep.sum() < 16:
-        raise ValueError(
-            f"profile too short: {x[-1] - x[0]:.4g} m leaves {int(keep.sum())} wheel positions "
-            f"after a margin of {margin:.4g} m at each end; at least 16 are needed"
-        )
-    xc = x[keep]
+    xc = profile_positions(scene, x, margin=margin)
+    i0 = int(np.searchsorted(x, xc[0]))
+    keep = slice(i0, i0 + xc.size)
+    speed_b = speed if axis == "frequency" else None
+    semi_b = a if axis == "f_nd" else None
+    centres = None
+    if max_wavenumber is not None:
+        max_wavenumber = v.positive("max_wavenumber", max_wavenumber)
+        centres = bands.resolved_centres(xc, axis=axis, speed=speed_b, semi_length=semi_b)
+        centres = _bands_below(centres, axis, speed_b, semi_b, max_wavenumber)
+        if centres.size == 0:
+            raise ValueError(
+                f"no band is both resolved by the {xc[-1] - xc[0]:.4g} m of positions and "
+                f"below max_wavenumber = {max_wavenumber:.4g} 1/m"
+            )
     r_line = r if r.ndim == 1 else r[:, int(np.argmin(np.abs(np.asarray(lateral))))]
     runs = []
     for name in models:
@@ -392,13 +438,9 @@ def run_profile(
             force = np.asarray(mod.blocked_force(scene, x, r, positions=xc, **opts), dtype=float)
         seconds = time.perf_counter() - t0
         q_banded = q if "load" in questions else (force - scene.load) / scene.stiffness
-        centres, eff = bands.filter_effect(
-            xc,
-            r_line[keep],
-            q_banded,
-            axis=axis,
-            speed=speed if axis == "frequency" else None,
-            semi_length=a if axis == "f_nd" else None,
-        )
-        runs.append(ProfileRun(name, xc, q, force, centres, eff, seconds))
+        centres_run, eff = bands.filter_effect(
+            xc, r_line[keep], q_banded, axis=axis, speed=speed_b, semi_length=semi_b,
+            centres=centres,
+        )  # fmt: skip
+        runs.append(ProfileRun(name, xc, q, force, centres_run, eff, seconds))
     return runs

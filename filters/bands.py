@@ -128,6 +128,7 @@ __all__ = [
     "NOMINAL_WAVELENGTHS_MM",
     "band_centres",
     "band_edges",
+    "band_wavenumber_edges",
     "nominal_centres",
     "wavelength_band_list",
     "nominal_wavelength_labels",
@@ -429,6 +430,40 @@ def _wavenumber_edges(
         return 1.0 / upper, 1.0 / lower
     scale = speed if axis == "frequency" else 2.0 * semi_length
     return lower / scale, upper / scale
+
+
+def band_wavenumber_edges(
+    centres: ArrayLike,
+    *,
+    axis: str = "wavelength",
+    speed: float | None = None,
+    semi_length: float | None = None,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Lower and upper wavenumber kappa = 1 / lambda [1/m] of each band.
+
+    Parameters
+    ----------
+    centres : array_like
+        Band centres in ``axis`` (base-10 one-third octaves, > 0).
+    axis, speed, semi_length
+        As in :func:`band_levels`.
+
+    Returns
+    -------
+    lower, upper : ndarray
+        Wavenumber edges [1/m] of each band.
+
+    Examples
+    --------
+    The 10 mm band spans 10^(-1/20) ... 10^(1/20) times 100 / m:
+
+    >>> lo, hi = band_wavenumber_edges([0.01])
+    >>> round(float(lo[0]), 2), round(float(hi[0]), 2)
+    (89.13, 112.2)
+    """
+    axis, speed, semi_length = _check_axis(axis, speed, semi_length)
+    c = _check_centres(centres)
+    return _wavenumber_edges(axis, c, speed, semi_length)
 
 
 def _check_axis(axis, speed, semi_length) -> tuple[str, float | None, float | None]:

@@ -4,20 +4,49 @@ The application (:func:`reports.cli.main`) assembles the command line: each laye
 registers the commands it owns on the application's sub-parsers, this one through
 :func:`register`. Plotting belongs to the reports layer, so the commands here compute and
 write CSV files and draw their PNG through callbacks the application passes in (none: no
-PNG). Shared pieces for the other layers' commands: :func:`add_scene_arguments`,
-:func:`scene_from_args`, :func:`model_list`, :func:`guarded`.
+PNG). The automatic model choice (``--models auto``, ``table --model auto``) belongs to the
+validation layer (:func:`validation.select.recommend`, which reads the stored stability
+map); the application passes it in the same way (none: ``auto`` is refused). Shared pieces
+for the other layers' commands: :func:`add_scene_arguments`, :func:`scene_from_args`,
+:func:`model_list`, :func:`guarded`.
 
 Sub-commands
 ------------
 filter       one roughness profile (a measured file or a named shape) through chosen models
-measured     several measured lines (one file per lateral position) through every model
+measured     measured lines (one file per lateral position, or one file with a roughness
+             column per lateral position) through every model
+table        contact-filter table per CNOSSOS-EU / EN ISO 3095 wavelength band
 interaction  time-domain wheel/rail interaction with the contact filter at every step
+
+Conventions shared by the commands
+----------------------------------
+Units
+    A value may carry its unit (``--speed 100km/h``, ``--wheel-diameter 920mm``,
+    ``--load 50kN``); a bare number is SI (m/s, m, N). A bare speed above 350 km/h
+    (``--speed 100``, 360 km/h) is refused as a km/h value written without its unit
+    (:func:`filters._cli.speed`).
+Coarse measured files
+    A file sampled coarser than the 20 samples per contact length 2a the models need
+    (e.g. 1 mm trolley files; 2a is about 11 mm) is refined by an integer factor by
+    band-limited interpolation (:func:`filters.roughness.refine`), with a message on
+    stderr; the bands are then only those with at least :data:`FILE_SAMPLES_PER_WAVELENGTH`
+    samples of the file per lower wavelength edge (the file resolves no shorter ones).
+    Fewer than :data:`MIN_FILE_SAMPLES_PER_CONTACT` samples per 2a are refused (more
+    likely a wrong ``--distance-unit``).
+Long work
+    Before the slow models (those not tagged ``fast`` in :data:`filters.models.MODELS`)
+    run, their positions and estimated time (registry ``cost`` per position x
+    positions) are printed on stderr, and a warning when the whole run is expected to
+    take more than ten minutes (:data:`filters._cli.LONG_RUN_SECONDS`). ``measured``
+    keeps the models it finished when a later one fails or is interrupted: it writes
+    them and exits non-zero naming the failed model.
 """
 
 from __future__ import annotations
 
 import argparse
 import functools
+import re
 import sys
 from collections.abc import Callable
 from pathlib import Path
@@ -27,19 +56,25 @@ import numpy as np
 from . import _validate as v
 from . import measured
 from ._cli import (
+    LONG_RUN_SECONDS,
     OptionError,
     StagedOutput,
     check_input_file,
+    exit_status,
+    format_seconds,
     guarded,
     in_range,
     integer,
     positive,
+    quantity,
+    quantity_list,
     real_list,
     run_guarded,
+    speed,
 )
 from ._io import scene_comment as _scene_comment
 from ._io import write_csv as _write_csv
-from .models import MODELS, info, names
+from .models import MODELS, cheapest_first, info, names
 from .scene import STEEL_E, STEEL_NU, Scene
 
 __all__ = [
@@ -57,23 +92,39 @@ __all__ = [
 #: model work arrays, a few seconds for the fast models.
 MAX_GENERATED_SAMPLES = 2_000_000
 
+#: Fewest samples per contact length 2a of a measured file that is refined automatically
+#: (module notes); a coarser spacing is refused, being more likely a wrong --distance-unit.
+MIN_FILE_SAMPLES_PER_CONTACT = 4
+
+#: Fewest samples of a refined file per lower wavelength edge of a reported band: the
+#: band-limited interpolation keeps the content up to the file's Nyquist wavenumber, but
+#: within a band of its edge it rolls off (and the measurement's own stylus and sampling
+#: make those bands doubtful): 4 samples per wavelength, as the table's bands
+#: (filters.table.MIN_SAMPLES_PER_WAVELENGTH).
+FILE_SAMPLES_PER_WAVELENGTH = 4
+
+#: Tolerance [dB] of ``--models auto`` / ``table --model auto`` unless given: 1 dB, the
+#: stability map's first (green) class.
+DEFAULT_TOLERANCE_DB = 1.0
+
 
 def add_scene_arguments(p: argparse.ArgumentParser, *, default_load: float | None = 50e3) -> None:
     """Add the scene options (radii, E, nu, --load | --approach) to parser ``p``."""
     g = p.add_argument_group("scene (SI units)")
     g.add_argument(
         "--wheel-radius",
-        type=positive("m"),
+        type=quantity("length"),
         default=0.46,
         metavar="M",
-        help="wheel rolling radius R [m] > 0 (default 0.46)",
+        help="wheel rolling radius R [m] > 0, or with a unit (460mm) (default 0.46)",
     )
     g.add_argument(
         "--rail-radius",
-        type=positive("m"),
+        type=quantity("length"),
         default=0.46,
         metavar="M",
-        help="rail transverse radius R_t [m] > 0 (default 0.46; equal radii: circular contact)",
+        help="rail transverse radius R_t [m] > 0, or with a unit (default 0.46; equal radii: "
+        "circular contact)",
     )
     g.add_argument(
         "--youngs-modulus",
@@ -92,9 +143,9 @@ def add_scene_arguments(p: argparse.ArgumentParser, *, default_load: float | Non
     m = g.add_mutually_exclusive_group()
     m.add_argument(
         "--load",
-        type=positive("N"),
+        type=quantity("force"),
         metavar="N",
-        help=f"nominal wheel load P0 [N] > 0 (default {default_load:g})",
+        help=f"nominal wheel load P0 [N] > 0, or with a unit (50kN) (default {default_load:g})",
     )
     m.add_argument(
         "--approach",
@@ -149,6 +200,13 @@ def model_list(text: str) -> list[str]:
     return chosen
 
 
+def model_list_or_auto(text: str) -> list[str]:
+    """argparse type of ``--models`` with automatic choice: ``auto``, or :func:`model_list`."""
+    if text.strip() == "auto":
+        return ["auto"]
+    return model_list(text)
+
+
 def read_error(option: str, path, exc: ValueError) -> OptionError:
     """An :class:`OptionError` for a file given by ``option`` that could not be read: the
     reader's message, with its parameter names written as the command's options."""
@@ -176,8 +234,11 @@ def register(
     plot_filter_effect: Callable | None = None,
     plot_measured: Callable | None = None,
     plot_interaction: Callable | None = None,
+    plot_table: Callable | None = None,
+    select_model: Callable | None = None,
 ) -> None:
-    """Add ``filter``, ``measured`` and ``interaction`` to the application's sub-parsers.
+    """Add ``filter``, ``measured``, ``table`` and ``interaction`` to the application's
+    sub-parsers.
 
     Each command stores its handler as ``args._run`` (called with the parsed namespace,
     returns the exit code; errors reported as :func:`filters._cli.run_guarded` says).
@@ -194,7 +255,15 @@ def register(
         its :class:`filters.measured.MeasuredResult`.
     plot_interaction : callable or None
         ``plot_interaction(result, path, *, spectra)``: the ``interaction`` command's PNG.
-        None for any of them: that command writes its CSV files only.
+    plot_table : callable or None
+        ``plot_table(path, csv_path, *, title)``: the ``table`` command's PNG, drawn from
+        the CSV it wrote. None for any of the plots: that command writes its CSV files only.
+    select_model : callable or None
+        ``select_model(scene, x, r, *, tolerance_dB)`` -> an object with ``model`` (a
+        registered name) and ``reason`` (one sentence): the cheapest model whose mapped
+        error meets the tolerance on the line roughness ``r`` [m] on ``x`` [m]
+        (:func:`validation.select.recommend`). None: ``--models auto`` and
+        ``table --model auto`` are refused.
     """
     fast = names(fast=True)
     f = subparsers.add_parser(
@@ -212,7 +281,12 @@ def register(
             "Examples:\n"
             "  contact-filters filter --shape cosine --wavelength 0.0129 --amplitude 25e-6\n"
             "  contact-filters filter --profile trolley.csv --distance-unit mm "
-            "--displacement-unit um --speed 27.78 --axis frequency\n"
+            "--displacement-unit um --speed 100km/h --axis frequency\n"
+            "  contact-filters filter --profile trolley.csv --distance-unit mm "
+            "--displacement-unit um --models auto --tolerance 1\n"
+            "A file sampled coarser than the models need (a 1 mm trolley file) is refined "
+            "by band-limited\ninterpolation, with a message; its bands stop at 4 samples "
+            "of the file per wavelength.\n"
         ),
     )
     src = f.add_mutually_exclusive_group(required=True)
@@ -231,8 +305,9 @@ def register(
     f.add_argument(
         "--resample",
         action="store_true",
-        help="resample a non-uniform or unsorted file linearly onto a uniform grid "
-        "[--profile only]",
+        help="resample a non-uniform or unsorted file linearly onto a uniform grid; a "
+        "uniform file sampled coarser than the models need is refined by band-limited "
+        "interpolation with or without it (a message says so) [--profile only]",
     )
     f.add_argument(
         "--wavelength",
@@ -292,9 +367,18 @@ def register(
     )
     f.add_argument(
         "--models",
-        type=model_list,
+        type=model_list_or_auto,
         default=list(fast),
-        help=f"comma-separated models, each once (default {','.join(fast)})",
+        help=f"comma-separated models, each once (default {','.join(fast)}), or auto: the "
+        "cheapest model whose mapped error on this profile meets --tolerance in every band "
+        "with content (validation.select; the reason is printed)",
+    )
+    f.add_argument(
+        "--tolerance",
+        type=positive("dB"),
+        default=None,
+        metavar="DB",
+        help=f"accuracy [dB] > 0 that --models auto must meet (default {DEFAULT_TOLERANCE_DB:g})",
     )
     f.add_argument(
         "--axis",
@@ -304,9 +388,10 @@ def register(
     )
     f.add_argument(
         "--speed",
-        type=positive("m/s"),
+        type=speed,
         default=None,
-        help="train speed [m/s] > 0 for --axis frequency (default 100 km/h)",
+        help="train speed for --axis frequency, with its unit (100km/h) or in m/s "
+        "(default 100km/h; a bare number above 350 km/h is refused)",
     )
     f.add_argument(
         "--questions",
@@ -318,8 +403,11 @@ def register(
     )
     f.add_argument("--out", type=Path, default=Path("out/filter"), help="output folder")
     add_scene_arguments(f)
-    f.set_defaults(_run=guarded(functools.partial(_cmd_filter, plot=plot_filter_effect)))
-    _add_measured(subparsers, plot_measured)
+    f.set_defaults(
+        _run=guarded(functools.partial(_cmd_filter, plot=plot_filter_effect, select=select_model))
+    )
+    _add_measured(subparsers, plot_measured, select_model)
+    _add_table(subparsers, plot_table, select_model)
     from .interaction import cli as interaction_cli
 
     i = subparsers.add_parser(
@@ -366,6 +454,7 @@ def _check_filter_options(args: argparse.Namespace) -> None:
         raise OptionError("--speed applies to --axis frequency only (the band variable)")
     if args.speed is None:
         args.speed = 100 / 3.6
+    args.tolerance = _tolerance(args.models, args.tolerance)
     if source == "profile" and args.displacement_unit is None:
         raise OptionError(
             "--displacement-unit is required with --profile (the unit of the roughness "
@@ -401,15 +490,59 @@ def _generated_grid(scene: Scene, dx: float, length: float, what: str) -> None:
         )
 
 
-def _check_measured_grid(scene: Scene, x: np.ndarray, what: str) -> None:
-    """OptionError naming ``what`` when a read profile is too coarse or too short."""
+def _tolerance(
+    models: list[str], tolerance: float | None, option: str = "--models"
+) -> float | None:
+    """The tolerance [dB] of ``option auto`` (its default when not given); refused
+    without auto."""
+    if models != ["auto"]:
+        if tolerance is not None:
+            raise OptionError(f"--tolerance applies to {option} auto only")
+        return None
+    return DEFAULT_TOLERANCE_DB if tolerance is None else tolerance
+
+
+def _refine_if_coarse(
+    scene: Scene, x: np.ndarray, r: np.ndarray, what: str
+) -> tuple[np.ndarray, np.ndarray, float | None]:
+    """A read profile on a grid the models can use, and the highest wavenumber [1/m] its
+    bands may reach (None: every band the grid resolves).
+
+    A spacing coarser than 2a / 20 is refined by the smallest integer factor that meets
+    it (module notes, "Coarse measured files"), with a message on stderr naming ``what``;
+    fewer than :data:`MIN_FILE_SAMPLES_PER_CONTACT` samples per 2a is an OptionError.
+    """
+    from .roughness import refine
+
     a, dx = scene.semi_length, float(x[1] - x[0])
-    if dx > 2 * a / v.MIN_SAMPLES_PER_CONTACT:
+    need = 2 * a / v.MIN_SAMPLES_PER_CONTACT
+    if dx <= need * (1 + 1e-9):
+        return x, r, None
+    if dx > 2 * a / MIN_FILE_SAMPLES_PER_CONTACT:
         raise OptionError(
             f"{what}: its spacing dx = {dx:.4g} m gives {2 * a / dx:.1f} samples per contact "
-            f"length 2a = {2 * a:.4g} m; at least {v.MIN_SAMPLES_PER_CONTACT} are needed "
-            "(check --distance-unit)"
+            f"length 2a = {2 * a:.4g} m; the models need {v.MIN_SAMPLES_PER_CONTACT}, and a "
+            f"file with fewer than {MIN_FILE_SAMPLES_PER_CONTACT} is not refined (check "
+            "--distance-unit)"
         )
+    factor = int(np.ceil(dx / need - 1e-9))
+    xf, rf = refine(x, r, factor=factor)
+    shortest = FILE_SAMPLES_PER_WAVELENGTH * dx
+    print(
+        f"contact-filters: {what} is sampled at dx = {dx * 1e3:.4g} mm, coarser than the "
+        f"{v.MIN_SAMPLES_PER_CONTACT} samples per contact length 2a = {2 * a * 1e3:.4g} mm "
+        f"the models need: refined {factor}x to {dx / factor * 1e3:.4g} mm by band-limited "
+        f"interpolation (filters.roughness.refine); bands reaching below "
+        f"{shortest * 1e3:.4g} mm ({FILE_SAMPLES_PER_WAVELENGTH} samples of the file per "
+        "wavelength) are left out",
+        file=sys.stderr,
+    )
+    return xf, rf, 1.0 / shortest
+
+
+def _check_profile_length(scene: Scene, x: np.ndarray, what: str) -> None:
+    """OptionError naming ``what`` when a read profile is too short for the contact."""
+    a, dx = scene.semi_length, float(x[1] - x[0])
     needed = 6 * a + 16 * dx
     if x[-1] - x[0] < needed:
         raise OptionError(
@@ -420,7 +553,9 @@ def _check_measured_grid(scene: Scene, x: np.ndarray, what: str) -> None:
 
 def _profile_from_args(
     args: argparse.Namespace, scene: Scene
-) -> tuple[np.ndarray, np.ndarray, str]:
+) -> tuple[np.ndarray, np.ndarray, str, float | None]:
+    """The profile of the ``filter`` options: (x [m], r [m], label, the highest band
+    wavenumber [1/m] of a refined file or None)."""
     from . import roughness
 
     if args.profile is not None:
@@ -435,8 +570,9 @@ def _profile_from_args(
         except ValueError as exc:
             raise read_error("--profile", path, exc) from None
         _check_roughness(scene, r, f"--profile {str(path)!r} (--displacement-unit)")
-        _check_measured_grid(scene, x, f"--profile {str(path)!r}")
-        return x, r, f"measured profile {args.profile}"
+        x, r, kmax = _refine_if_coarse(scene, x, r, f"--profile {str(path)!r}")
+        _check_profile_length(scene, x, f"--profile {str(path)!r}")
+        return x, r, f"measured profile {args.profile}", kmax
     a = scene.semi_length
     if args.shape == "cosine":
         lam = args.wavelength if args.wavelength is not None else 3 * a
@@ -461,7 +597,7 @@ def _profile_from_args(
             amplitude = args.amplitude if args.amplitude is not None else 10e-6
             _check_roughness(scene, [amplitude], "--amplitude")
             r = roughness.cosine(x, wavelength=lam, amplitude=amplitude)
-        return x, r, f"cosine lambda={lam:.6g} m"
+        return x, r, f"cosine lambda={lam:.6g} m", None
     if args.shape == "dipped":
         _check_roughness(scene, [args.depth], "--depth")
         dx = args.dx or 2 * a / 160
@@ -470,22 +606,24 @@ def _profile_from_args(
         n = int(np.ceil(half / dx))
         x = np.arange(-n, n + 1) * dx
         r = roughness.dipped_joint(x, depth=args.depth, half_length=args.half_length)
-        return x, r, f"dipped joint h={args.depth} m, l={args.half_length} m"
+        return x, r, f"dipped joint h={args.depth} m, l={args.half_length} m", None
     dx = args.dx or 2 * a / 160
     _generated_grid(scene, dx, args.length, "--length")
     n = int(np.ceil(args.length / dx))
     x = np.arange(n + 1) * dx
     r = roughness.random_from_spectrum(x, spectrum=args.spectrum, seed=args.seed)
-    return x, r, f"random roughness, spectrum {args.spectrum}, seed {args.seed}"
+    return x, r, f"random roughness, spectrum {args.spectrum}, seed {args.seed}", None
 
 
-def _cmd_filter(args: argparse.Namespace, *, plot=None) -> int:
+def _cmd_filter(args: argparse.Namespace, *, plot=None, select=None) -> int:
     from . import analysis
 
     _check_filter_options(args)
     with StagedOutput("--out", args.out) as staged:
         scene = scene_from_args(args)
-        x, r, label = _profile_from_args(args, scene)
+        x, r, label, kmax = _profile_from_args(args, scene)
+        if args.models == ["auto"]:
+            args.models = [_auto_model(select, scene, [("", x, r)], args.tolerance, "--models")]
         print(
             f"contact-filters: {label}: {x.size} samples, dx = {x[1] - x[0]:.4g} m; "
             f"models {', '.join(args.models)}",
@@ -500,10 +638,19 @@ def _cmd_filter(args: argparse.Namespace, *, plot=None) -> int:
                 "columns are empty); pass --questions to override",
                 file=sys.stderr,
             )
+        n = analysis.profile_positions(scene, x).size
+        _announce_work({m: (n, len(questions)) for m in args.models}, keeps=False)
         runs = []
         for name in _progress(args.models, desc="models"):
             runs += analysis.run_profile(
-                scene, x, r, models=[name], axis=args.axis, speed=args.speed, questions=questions
+                scene,
+                x,
+                r,
+                models=[name],
+                axis=args.axis,
+                speed=args.speed,
+                questions=questions,
+                max_wavenumber=kmax,
             )
         out: Path = staged.dir
         axis_col = {"wavelength": "wavelength_m", "frequency": "frequency_Hz", "f_nd": "f_nd"}[
@@ -545,43 +692,118 @@ def _cmd_filter(args: argparse.Namespace, *, plot=None) -> int:
     return 0
 
 
+def _auto_model(select, scene: Scene, lines, tolerance: float, option: str) -> str:
+    """The model ``select`` picks for every line of ``lines`` ((label, x, r) triples): the
+    dearest of the per-line picks (each line's pick meets the tolerance on that line),
+    with the reasons printed on stderr."""
+    if select is None:
+        raise OptionError(
+            f"{option} auto needs the model selector of the application (validation.select; "
+            f"run the contact-filters command); give {option} NAME instead"
+        )
+    picks = []
+    for label, x, r in lines:
+        rec = select(scene, x, r, tolerance_dB=tolerance)
+        if rec.model not in MODELS:
+            raise OptionError(
+                f"{option} auto: the selector picks {rec.model!r}, which is not installed here "
+                f"({' '.join(str(rec.reason).split())}); give {option} NAME instead"
+            )
+        picks.append((label, rec))
+        where = f"{label}: " if label else ""
+        print(
+            f"contact-filters: {option} auto (tolerance {tolerance:g} dB): {where}{rec.reason}",
+            file=sys.stderr,
+        )
+    chosen = cheapest_first({rec.model for _, rec in picks})[-1]
+    if len(picks) > 1:
+        why = (
+            "picked for every line"
+            if len({rec.model for _, rec in picks}) == 1
+            else "the dearest of the picks, so that every line meets the tolerance"
+        )
+        print(f"contact-filters: {option} auto: {chosen} ({why})", file=sys.stderr)
+    return chosen
+
+
+def _announce_work(work: dict[str, tuple[int, int]], *, keeps: bool) -> float:
+    """Print the positions and estimated time of the slow models of ``work`` (model ->
+    (positions, calls per position)) and a warning when the whole is expected to take
+    longer than :data:`LONG_RUN_SECONDS`; returns the estimate [s] (registry cost per
+    position x positions x calls). ``keeps``: the command keeps finished models."""
+    total = 0.0
+    for name, (positions, calls) in work.items():
+        entry = info(name)
+        seconds = entry.cost * positions * calls
+        total += seconds
+        if not entry.fast:
+            per = f" x {calls} questions" if calls > 1 else ""
+            print(
+                f"contact-filters: {name}: {positions} positions{per} x {entry.cost:g} s "
+                f"(registry cost per position): about {format_seconds(seconds)}",
+                file=sys.stderr,
+            )
+    if total > LONG_RUN_SECONDS:
+        stop = "writes the models finished by then" if keeps else "writes nothing"
+        print(
+            f"contact-filters: warning: this run is expected to take about "
+            f"{format_seconds(total)} (more than {LONG_RUN_SECONDS / 60:g} min); Ctrl-C stops "
+            f"it and {stop}; cheaper models or a shorter profile take less",
+            file=sys.stderr,
+        )
+    return total
+
+
 def _progress(iterable, **kw):
     from tqdm import tqdm
 
     return tqdm(iterable, file=sys.stderr, leave=False, **kw)
 
 
-def _add_measured(sub, plot) -> None:
+def _add_measured(sub, plot, select) -> None:
     p = sub.add_parser(
         "measured",
-        help="several measured line files through every model (see measured --help)",
+        help="measured roughness lines through every model (see measured --help)",
         description=(
-            "Run the contact models on measured roughness lines (one file per lateral "
-            "position) and write one-third-octave levels, filter effects and a plot against "
-            "the EN ISO 3095 limit. Optionally combine with rail roughness."
+            "Run the contact models on measured roughness lines (one file per lateral\n"
+            "position, or one file with a roughness column per lateral position) and write\n"
+            "one-third-octave levels, filter effects and a plot against the EN ISO 3095\n"
+            "limit. Optionally combine with rail roughness. Files sampled coarser than the\n"
+            "models need (1 mm trolley files) are refined by band-limited interpolation,\n"
+            "with a message. When a model fails, the finished ones are written and the\n"
+            "command exits non-zero naming it."
         ),
+        formatter_class=argparse.RawDescriptionHelpFormatter,
         epilog=(
-            "Example: %(prog)s line_m8.txt line_0.txt line_p8.txt --lateral=-8,0,8 "
-            "--lateral-unit mm --distance-unit mm --displacement-unit um --speed-kmh 100 "
-            "--out results/"
+            "Examples:\n"
+            "  %(prog)s line_m8.txt line_0.txt line_p8.txt --lateral=-8,0,8 "
+            "--lateral-unit mm \\\n"
+            "      --distance-unit mm --displacement-unit um --speed 100km/h --out results/\n"
+            "  %(prog)s lines.csv --distance-unit mm --displacement-unit um --out results/\n"
+            "      (lines.csv: distance_mm;y=-8mm;y=0mm;y=8mm, one roughness column per line)"
         ),
     )
     p.add_argument(
         "files",
         nargs="+",
         metavar="FILE",
-        help="measured wheel (or rail) roughness lines, "
-        "distance vs displacement, one file per lateral position",
+        help="measured wheel (or rail) roughness lines: one file per lateral position "
+        "(distance, roughness), or one file with a distance column and a roughness column "
+        "per lateral position",
     )
     p.add_argument(
         "--lateral",
         type=real_list,
         default=None,
-        help="lateral position of each file (comma list, wheel centre = 0, increasing); "
-        "required for more than one file",
+        help="lateral position of each file or roughness column (comma list, wheel centre = "
+        "0, increasing); required for more than one line unless the file's header names "
+        "them (y=-8mm, ...)",
     )
     p.add_argument(
-        "--lateral-unit", default="mm", choices=("m", "mm"), help="unit of --lateral (default mm)"
+        "--lateral-unit",
+        default="mm",
+        choices=("m", "mm"),
+        help="unit of --lateral and of header positions without a unit (default mm)",
     )
     p.add_argument("--distance-unit", required=True, help="distance unit of the files (m, mm)")
     p.add_argument(
@@ -597,27 +819,44 @@ def _add_measured(sub, plot) -> None:
         nargs="+",
         default=None,
         metavar="FILE",
-        help="rail roughness line file(s) to combine with the wheel (same units)",
+        help="rail roughness line file(s) to combine with the wheel (same units, as FILE)",
     )
     p.add_argument(
         "--rail-lateral",
         type=real_list,
         default=None,
-        help="lateral positions of the --rail files (as --lateral)",
+        help="lateral positions of the --rail lines (as --lateral)",
     )
     add_scene_arguments(p, default_load=50e3)
     p.add_argument(
         "--models",
-        type=model_list,
+        type=model_list_or_auto,
         default=list(measured.DEFAULT_MODELS),
-        help=f"comma list of models, each once (default {','.join(measured.DEFAULT_MODELS)})",
+        help=f"comma list of models, each once (default {','.join(measured.DEFAULT_MODELS)}), "
+        "or auto: the cheapest model whose mapped error meets --tolerance on every line "
+        "(validation.select on each line; the reasons are printed)",
     )
     p.add_argument(
+        "--tolerance",
+        type=positive("dB"),
+        default=None,
+        metavar="DB",
+        help=f"accuracy [dB] > 0 that --models auto must meet (default {DEFAULT_TOLERANCE_DB:g})",
+    )
+    v_ = p.add_mutually_exclusive_group()
+    v_.add_argument(
+        "--speed",
+        type=speed,
+        default=None,
+        help="train speed, with its unit (100km/h) or in m/s: bands centred in frequency "
+        "f = V/wavelength instead of wavelength (the table keeps a wavelength column); a "
+        "bare number above 350 km/h is refused",
+    )
+    v_.add_argument(
         "--speed-kmh",
         type=positive("km/h"),
         default=None,
-        help="train speed [km/h] > 0: bands centred in frequency f = V/wavelength "
-        "instead of wavelength (the table keeps a wavelength column)",
+        help="train speed [km/h] > 0 (kept for old scripts; same as --speed VALUEkm/h)",
     )
     p.add_argument(
         "--margin",
@@ -638,23 +877,13 @@ def _add_measured(sub, plot) -> None:
         default=Path("measured_out"),
         help="output folder (default measured_out)",
     )
-    p.set_defaults(_run=guarded(functools.partial(_cmd_measured, plot=plot)))
+    p.set_defaults(_run=guarded(functools.partial(_cmd_measured, plot=plot, select=select)))
 
 
-def _lateral_positions(scene: Scene, files, lateral, unit: str, option: str) -> np.ndarray:
-    """The lateral positions [m] of ``files`` from ``option`` (in ``unit``), checked."""
-    if lateral is None:
-        if len(files) > 1:
-            raise OptionError(f"{option} is required with more than one file ({len(files)})")
-        return np.array([0.0])
-    if len(lateral) != len(files):
-        raise OptionError(
-            f"{option} gives {len(lateral)} positions for {len(files)} files (one per file)"
-        )
-    scale = 1e-3 if unit == "mm" else 1.0
-    y = np.asarray(lateral, dtype=float) * scale
+def _check_lateral(scene: Scene, y: np.ndarray, option: str, unit: str) -> np.ndarray:
+    """``y`` [m] after checking it is strictly increasing and near the wheel centre."""
     if y.size > 1 and not np.all(np.diff(y) > 0):
-        raise OptionError(f"{option} must be strictly increasing, got {lateral}")
+        raise OptionError(f"{option} must be strictly increasing, got {y.tolist()} m")
     bound = v.lateral_bound(scene)
     far = float(np.max(np.abs(y)))
     if far > bound:
@@ -671,56 +900,138 @@ def _lateral_positions(scene: Scene, files, lateral, unit: str, option: str) -> 
     return y
 
 
-def _cmd_measured(args: argparse.Namespace, *, plot=None) -> int:
+def _lateral_positions(
+    scene: Scene, count: int, lateral, unit: str, option: str, what: str = "files"
+) -> np.ndarray:
+    """The lateral positions [m] of ``count`` lines (``what``) from ``option`` (in
+    ``unit``), checked."""
+    if lateral is None:
+        if count > 1:
+            raise OptionError(f"{option} is required with more than one file ({count})")
+        return np.array([0.0])
+    if len(lateral) != count:
+        raise OptionError(
+            f"{option} gives {len(lateral)} positions for {count} {what} (one per "
+            f"{what.rstrip('s')})"
+        )
+    scale = 1e-3 if unit == "mm" else 1.0
+    y = np.asarray(lateral, dtype=float) * scale
+    if y.size > 1 and not np.all(np.diff(y) > 0):
+        raise OptionError(f"{option} must be strictly increasing, got {lateral}")
+    return _check_lateral(scene, y, option, unit)
+
+
+def _mm(y: np.ndarray) -> str:
+    """Positions [m] as a list in mm for a message: ``[-8, 0, 8]``."""
+    return "[" + ", ".join(f"{v * 1e3:.6g}" for v in y) + "]"
+
+
+def _read_lines(args, scene: Scene, paths, lateral, option: str, lateral_option: str):
+    """The lines of ``paths`` (one file per line, or one file of several roughness
+    columns): (x [m], r [m] 1-D or 2-D, y [m] or None for one line, highest band
+    wavenumber [1/m] of refined lines or None)."""
+    from .roughness import read_profile_lines, read_profiles
+
+    read_opts = dict(distance_unit=args.distance_unit, displacement_unit=args.displacement_unit)
+    if len(paths) == 1:
+        try:
+            x, r, y_head = read_profile_lines(
+                paths[0], lateral_unit=args.lateral_unit, resample=args.resample, **read_opts
+            )
+        except ValueError as exc:
+            raise read_error(option, paths[0], exc) from None
+        what = f"{option} {str(paths[0])!r}"
+        if r.shape[1] > 1:
+            if lateral is None and y_head is None:
+                raise OptionError(
+                    f"{what} holds {r.shape[1]} roughness columns (lateral lines): give their "
+                    f"positions with {lateral_option}, or name them in the header (e.g. "
+                    "distance_mm;y=-8mm;y=0mm;y=8mm)"
+                )
+            if lateral is not None:
+                y = _lateral_positions(
+                    scene, r.shape[1], lateral, args.lateral_unit, lateral_option, "columns"
+                )
+                if y_head is not None and not np.allclose(y, y_head, rtol=0, atol=1e-9):
+                    raise OptionError(
+                        f"{lateral_option} gives {_mm(y)} mm but the header of "
+                        f"{str(paths[0])!r} names {_mm(y_head)} mm: give one"
+                    )
+            else:
+                y = _check_lateral(scene, y_head, f"{what} (header positions)", "mm")
+            print(
+                f"contact-filters: {what}: {r.shape[1]} lateral lines at y = {_mm(y)[1:-1]} mm",
+                file=sys.stderr,
+            )
+        else:
+            y = _lateral_positions(scene, 1, lateral, args.lateral_unit, lateral_option)
+    else:
+        y = _lateral_positions(scene, len(paths), lateral, args.lateral_unit, lateral_option)
+        try:
+            x, r = read_profiles(paths, lateral=y, resample=args.resample, **read_opts)
+        except ValueError as exc:
+            bad = next((p for p in paths if str(exc).startswith(str(p))), paths[0])
+            raise read_error(option, bad, exc) from None
+        what = option
+    _check_roughness(scene, r, f"{option} (--displacement-unit)")
+    x, r, kmax = _refine_if_coarse(scene, x, r, what)
+    _check_profile_length(scene, x, what)
+    return x, (r[:, 0] if r.shape[1] == 1 else r), (None if r.shape[1] == 1 else y), kmax
+
+
+def _cmd_measured(args: argparse.Namespace, *, plot=None, select=None) -> int:
     """``measured``: writes ``<out>/measured_bands.csv`` (and ``measured_bands.png``)."""
-    from .measured import combine_levels, combine_profiles, run_models, write_csv
-    from .roughness import read_profiles
+    from .measured import combine_levels, combine_profiles, model_positions, run_models, write_csv
 
     scene = scene_from_args(args)
     files = [check_input_file("FILE", f) for f in args.files]
     rails = [check_input_file("--rail", f) for f in args.rail or []]
-    y_wheel = _lateral_positions(scene, files, args.lateral, args.lateral_unit, "--lateral")
-    y_rail = None
-    if rails:
-        y_rail = _lateral_positions(
-            scene, rails, args.rail_lateral, args.lateral_unit, "--rail-lateral"
-        )
-    elif args.rail_lateral is not None:
+    if not rails and args.rail_lateral is not None:
         raise OptionError("--rail-lateral applies to --rail files only")
-
-    def read(paths, y, option):
-        try:
-            x, r = read_profiles(
-                paths,
-                lateral=y,
-                distance_unit=args.distance_unit,
-                displacement_unit=args.displacement_unit,
-                resample=args.resample,
-            )
-        except ValueError as exc:
-            bad = next((p for p in paths if str(exc).startswith(str(p))), paths[0])
-            raise read_error(option, bad, exc) from None
-        _check_roughness(scene, r, f"{option} (--displacement-unit)")
-        return x, (r[:, 0] if r.shape[1] == 1 else r), (None if r.shape[1] == 1 else y)
+    tolerance = _tolerance(args.models, args.tolerance)
+    speed_ms = args.speed if args.speed_kmh is None else args.speed_kmh / 3.6
 
     with StagedOutput("--out", args.out) as staged:
-        x, r, y = read(files, y_wheel, "FILE")
-        speed = None if args.speed_kmh is None else args.speed_kmh / 3.6
+        x, r, y, kmax = _read_lines(args, scene, files, args.lateral, "FILE", "--lateral")
+        models = args.models
+        if models == ["auto"]:
+            lines = [("", x, r)] if r.ndim == 1 else [
+                (f"line y = {yy * 1e3:g} mm", x, r[:, j]) for j, yy in enumerate(y)
+            ]  # fmt: skip
+            models = [_auto_model(select, scene, lines, tolerance, "--models")]
+        counts = model_positions(
+            scene, x, models=models, margin=args.margin, boussinesq_step=args.boussinesq_step
+        )
+        _announce_work({m: (n, 1) for m, n in counts.items()}, keeps=True)
         res = run_models(
             scene,
             x,
             r,
             lateral=y,
-            models=args.models,
-            speed=speed,
+            models=models,
+            speed=speed_ms,
             margin=args.margin,
             boussinesq_step=args.boussinesq_step,
             progress=True,
+            max_wavenumber=kmax,
+            keep_going=True,
         )
         extra, combined = {}, None
         if rails:
-            xr, rr, yr = read(rails, y_rail, "--rail")
-            rail = run_models(scene, xr, rr, lateral=yr, models=[], speed=speed, margin=args.margin)
+            xr, rr, yr, kmax_r = _read_lines(
+                args, scene, rails, args.rail_lateral, "--rail", "--rail-lateral"
+            )
+            kmax_both = min((k for k in (kmax, kmax_r) if k is not None), default=None)
+            rail = run_models(
+                scene,
+                xr,
+                rr,
+                lateral=yr,
+                models=[],
+                speed=speed_ms,
+                margin=args.margin,
+                max_wavenumber=kmax_both,
+            )
             if rail.centres.size == res.centres.size and np.allclose(rail.centres, res.centres):
                 combined = combine_levels(res.input_level, rail.input_level)
             else:
@@ -745,8 +1056,9 @@ def _cmd_measured(args: argparse.Namespace, *, plot=None) -> int:
                     rs if lines.shape[1] > 1 else lines[:, 0],
                     lateral=y if lines.shape[1] > 1 else None,
                     models=[],
-                    speed=speed,
+                    speed=speed_ms,
                     margin=args.margin,
+                    max_wavenumber=kmax_both,
                 )
                 extra["combined_profile_sum_dB_re_1um"] = np.interp(
                     res.centres, summed.centres, summed.input_level, left=np.nan, right=np.nan
@@ -765,4 +1077,278 @@ def _cmd_measured(args: argparse.Namespace, *, plot=None) -> int:
     path = staged.final(staged_csv)
     png = args.out / "measured_bands.png"
     print(f"wrote {path}" + (f" and {png}" if plot is not None else ""))
+    if not res.failed:
+        return 0
+    done = ", ".join(res.equivalent_level) or "none"
+    for name, exc in res.failed.items():
+        why = "interrupted" if isinstance(exc, KeyboardInterrupt) else type(exc).__name__
+        print(
+            f"contact-filters measured: error: model {name!r} failed ({why}: "
+            f"{' '.join(str(exc).split())}); {path} holds the models that finished "
+            f"({done})",
+            file=sys.stderr,
+        )
+    return exit_status(next(iter(res.failed.values())))
+
+
+# --- table ---------------------------------------------------------------------------------
+
+
+def table_model(text: str) -> str:
+    """argparse type of ``table --model``: ``auto`` or one registered model name."""
+    name = text.strip()
+    if name == "auto":
+        return name
+    try:
+        info(name)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(f"{exc}, or auto") from None
+    return name
+
+
+def _add_table(sub, plot, select) -> None:
+    from . import table
+    from .roughness import SPECTRA
+
+    p = sub.add_parser(
+        "table",
+        help="contact-filter table per wavelength band (CNOSSOS-EU / EN ISO 3095 list)",
+        description=(
+            "The contact filter [dB] of a model per one-third-octave wavelength band of the\n"
+            "CNOSSOS-EU / EN ISO 3095 list (2000 mm down to 0.8 mm, nominal labels), for\n"
+            "every wheel diameter with every load, from averaged random realisations of a\n"
+            "roughness spectrum (filters.table). Prints the plan with its time estimate,\n"
+            "then writes <out>/contact_filter_table.csv (effect and spread between the\n"
+            "realisations per band and (diameter, load); empty bands nan) and\n"
+            "<out>/contact_filter_table.png."
+        ),
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        epilog=(
+            "Examples:\n"
+            "  %(prog)s --wheel-diameter 920mm,840mm --load 50kN,100kN --model auto\n"
+            "  %(prog)s --wheel-diameter 0.92 --load 75kN --rail-radius 300mm --model mattress "
+            "--realisations 8\n"
+            "Values take a unit (920mm, 0.92m, 50kN); bare numbers are metres and newtons."
+        ),
+    )
+    p.add_argument(
+        "--wheel-diameter",
+        type=quantity_list("length"),
+        default=[0.92],
+        metavar="D[,D...]",
+        help="wheel diameters, comma list, each with its unit (920mm, 0.92m) or in m, "
+        f"within {table.DIAMETER_RANGE[0]:g} - {table.DIAMETER_RANGE[1]:g} m (default 920mm)",
+    )
+    p.add_argument(
+        "--load",
+        type=quantity_list("force"),
+        default=[50e3],
+        metavar="P[,P...]",
+        help="nominal wheel loads, comma list, each with its unit (50kN) or in N, within "
+        f"{table.LOAD_RANGE[0] / 1e3:g} - {table.LOAD_RANGE[1] / 1e3:g} kN (default 50kN)",
+    )
+    p.add_argument(
+        "--rail-radius",
+        type=quantity("length"),
+        default=table.DEFAULT_RAIL_RADIUS,
+        metavar="R",
+        help="rail transverse radius, with its unit (300mm) or in m, within "
+        f"{table.RAIL_RADIUS_RANGE[0]:g} - {table.RAIL_RADIUS_RANGE[1]:g} m (default "
+        f"{table.DEFAULT_RAIL_RADIUS * 1e3:g}mm)",
+    )
+    p.add_argument(
+        "--model",
+        type=table_model,
+        default="auto",
+        help=f"a registered model ({', '.join(MODELS)}) or auto (default): the cheapest "
+        "whose mapped error on a realisation of the spectrum meets --tolerance for every "
+        "(diameter, load) (validation.select; the reasons are printed)",
+    )
+    p.add_argument(
+        "--tolerance",
+        type=positive("dB"),
+        default=None,
+        metavar="DB",
+        help=f"accuracy [dB] > 0 that --model auto must meet (default {DEFAULT_TOLERANCE_DB:g})",
+    )
+    p.add_argument(
+        "--spectrum",
+        choices=SPECTRA,
+        default=table.DEFAULT_SPECTRUM,
+        help=f"roughness spectrum of the realisations (default {table.DEFAULT_SPECTRUM})",
+    )
+    p.add_argument(
+        "--realisations",
+        type=integer(1),
+        default=table.DEFAULT_REALISATIONS,
+        help=f"random realisations >= 1 (default {table.DEFAULT_REALISATIONS})",
+    )
+    p.add_argument(
+        "--seed",
+        type=integer(0),
+        default=table.DEFAULT_SEED,
+        help=f"root seed >= 0 of the realisations (default {table.DEFAULT_SEED})",
+    )
+    p.add_argument(
+        "--length",
+        type=quantity("length"),
+        default=None,
+        metavar="L",
+        help="period of each realisation, with its unit or in m (default: long enough for "
+        "every band, 8.7 m; shorter is cheaper and leaves the long bands empty)",
+    )
+    p.add_argument("--out", type=Path, default=Path("out/table"), help="output folder")
+    p.set_defaults(_run=guarded(functools.partial(_cmd_table, plot=plot, select=select)))
+
+
+def _plausible_values(option: str, values, bounds, unit: str, hint_unit: str, scale: float):
+    """``values`` [SI] after checking each lies in ``bounds``; a bare number that would be
+    plausible in ``hint_unit`` (``scale`` of it in SI) gets that unit as the hint."""
+    lo, hi = bounds
+    for q in values:
+        if lo <= q <= hi:
+            continue
+        bare = getattr(q, "unit", None) is None
+        hint = (
+            f"; a bare number is {unit}: write {float(q):g}{hint_unit}"
+            if bare and lo <= q * scale <= hi
+            else ""
+        )
+        raise OptionError(
+            f"{option} {float(q):g} {unit} is outside the plausible {lo:g} - {hi:g} {unit}{hint}"
+        )
+    return [float(q) for q in values]
+
+
+#: plan_table's parameter names and the table command's options.
+_TABLE_OPTIONS = {
+    "wheel_diameters": "--wheel-diameter",
+    "loads": "--load",
+    "rail_radius": "--rail-radius",
+    "realisations": "--realisations",
+    "length": "--length",
+}
+
+
+def _table_options(message: str) -> str:
+    """A plan_table message with its parameter names written as the table's options."""
+    for name, option in _TABLE_OPTIONS.items():
+        message = re.sub(rf"(?<![-\w]){name}\b", option, message)
+    return message
+
+
+def _table_model_choice(args, select, probe) -> str:
+    """The table's model: the given one, or the selector's pick for every pair on the
+    table's first realisation (its centre line) on the grid of ``probe`` (a plan of the
+    table), with the reasons on stderr."""
+    from . import random_field, table
+
+    tolerance = _tolerance([args.model], args.tolerance, "--model")
+    if args.model != "auto":
+        print(f"contact-filters: table: model {args.model} (given)", file=sys.stderr)
+        return args.model
+    if select is None:
+        raise OptionError(
+            "--model auto needs the model selector of the application (validation.select; "
+            "run the contact-filters command); give --model NAME instead"
+        )
+    x = np.arange(probe.samples) * probe.dx
+    r = random_field.realisations(
+        1, x, [0.0], spectrum=args.spectrum, alpha=table.ALPHA, seed=args.seed
+    )[0][:, 0]
+    picks = []
+    for d, p_, scene in zip(probe.wheel_diameters, probe.loads, probe.scenes, strict=True):
+        label = f"D = {d * 1e3:g} mm, P = {p_ / 1e3:g} kN"
+        picks.append(_auto_model(select, scene, [(label, x, r)], tolerance, "--model"))
+    chosen = cheapest_first(set(picks))[-1]
+    why = (
+        "picked for every (diameter, load)"
+        if len(set(picks)) == 1
+        else "the dearest of the picks, so that every (diameter, load) meets the tolerance"
+    )
+    print(f"contact-filters: --model auto: {chosen} ({why})", file=sys.stderr)
+    print(
+        "contact-filters: note: the map behind --model auto measures laterally uniform "
+        "(line) roughness; partly coherent lines across the contact are a 3-D effect it does "
+        "not hold (give --model dprs for them)",
+        file=sys.stderr,
+    )
+    return chosen
+
+
+def _cmd_table(args: argparse.Namespace, *, plot=None, select=None) -> int:
+    """``table``: writes ``<out>/contact_filter_table.csv`` (and ``.png``)."""
+    from . import table
+
+    diameters = _plausible_values(
+        "--wheel-diameter", args.wheel_diameter, table.DIAMETER_RANGE, "m", "mm", 1e-3
+    )
+    loads = _plausible_values("--load", args.load, table.LOAD_RANGE, "N", "kN", 1e3)
+    (rail_radius,) = _plausible_values(
+        "--rail-radius", [args.rail_radius], table.RAIL_RADIUS_RANGE, "m", "mm", 1e-3
+    )
+    kw = dict(
+        wheel_diameters=diameters,
+        loads=loads,
+        rail_radius=rail_radius,
+        realisations=args.realisations,
+        length=args.length,
+    )
+
+    def plan_for(model: str):
+        try:
+            return table.plan_table(**kw, model=model)
+        except ValueError as exc:
+            raise OptionError(_table_options(str(exc))) from None
+
+    with StagedOutput("--out", args.out) as staged:
+        probe = plan_for(cheapest_first(names())[0])  # the grid; refuses bad values
+        model = _table_model_choice(args, select, probe)
+        plan = plan_for(model)
+        for line in plan.describe():
+            print(f"contact-filters: table: {line}", file=sys.stderr)
+        if plan.estimated_seconds > LONG_RUN_SECONDS:
+            print(
+                f"contact-filters: warning: this table is expected to take about "
+                f"{format_seconds(plan.estimated_seconds)} (more than "
+                f"{LONG_RUN_SECONDS / 60:g} min; {info(model).cost:g} s per position of "
+                f"{model}); Ctrl-C stops it and writes nothing; fewer --realisations, a "
+                "shorter --length or a cheaper --model take less",
+                file=sys.stderr,
+            )
+        from tqdm import tqdm
+
+        with tqdm(total=plan.runs, file=sys.stderr, leave=False, desc="table") as bar:
+
+            def progress(done: int, total: int, message: str) -> None:
+                bar.set_postfix_str(message, refresh=False)
+                bar.update(1)
+
+            t = table.contact_filter_table(
+                **kw, model=model, spectrum=args.spectrum, seed=args.seed, progress=progress
+            )
+        csv_path = t.to_csv(staged.dir / "contact_filter_table.csv")
+        if plot is not None:
+            plot(
+                staged.dir / "contact_filter_table.png",
+                csv_path,
+                title=f"{model} contact filter, {args.spectrum}, {t.realisations} realisations",
+            )
+    if t.realisations > 1 and np.isfinite(t.spread).any():
+        j, k = np.unravel_index(np.nanargmax(t.spread), t.spread.shape)
+        spread = (
+            f"spread between them (standard deviation) at most {t.spread[j, k]:.2g} dB, in "
+            f"the {t.labels[k]} mm band at D = {t.wheel_diameters[j] * 1e3:g} mm, "
+            f"P = {t.loads[j] / 1e3:g} kN"
+        )
+    else:
+        spread = "one realisation: no spread between realisations (give --realisations 2+)"
+    print(
+        f"contact-filters: table of {model}: {t.effect.shape[0]} (diameter, load) pairs x "
+        f"{int(np.isfinite(t.effect).any(axis=0).sum())} bands with content, "
+        f"{t.realisations} realisations; {spread}; {t.elapsed:.3g} s",
+        file=sys.stderr,
+    )
+    png = ", contact_filter_table.png" if plot is not None else ""
+    print(f"contact-filters: wrote {args.out}/contact_filter_table.csv{png}", file=sys.stderr)
     return 0

@@ -53,6 +53,7 @@ __all__ = [
     "DEFAULT_MODELS",
     "PROFILE_MAX_COST",
     "MeasuredResult",
+    "model_positions",
     "combine_levels",
     "combine_profiles",
     "run_models",
@@ -185,6 +186,10 @@ class MeasuredResult:
         Model -> wall time [s].
     parameters : dict
         Scene and run parameters.
+    failed : dict[str, BaseException]
+        Model -> the exception that stopped it (``run_models(..., keep_going=True)``; a
+        ``KeyboardInterrupt`` for the model that was running when the user interrupted,
+        after which no further model runs). Its columns are absent.
     """
 
     axis: str
@@ -197,6 +202,63 @@ class MeasuredResult:
     filter_effect: dict[str, np.ndarray] = field(default_factory=dict)
     timings: dict[str, float] = field(default_factory=dict)
     parameters: dict = field(default_factory=dict)
+    failed: dict[str, BaseException] = field(default_factory=dict)
+
+
+def _span(x: np.ndarray, dx: float, a: float, models, margin, boussinesq_step) -> tuple:
+    """(i0, n_span, step_b, margin): the positions x[i0 : i0 + n_span], Boussinesq's step."""
+    margin = 4.0 * a if margin is None else v.positive("margin", margin)
+    if (
+        isinstance(boussinesq_step, bool)
+        or not isinstance(boussinesq_step, int)
+        or boussinesq_step < 1
+    ):
+        raise ValueError(f"boussinesq_step must be an integer >= 1, got {boussinesq_step!r}")
+    i0 = int(math.ceil(margin / dx - 1e-9))
+    i1 = x.size - i0
+    if i1 - i0 < 16:
+        raise ValueError(
+            f"profile too short: length {x[-1] - x[0]:.4g} m leaves {max(i1 - i0, 0)} "
+            f"positions after a margin of {margin:.4g} m at each end"
+        )
+    step_b = boussinesq_step if "boussinesq" in models else 1
+    n_span = ((i1 - i0) // step_b) * step_b
+    return i0, n_span, step_b, margin
+
+
+def model_positions(
+    scene: Scene,
+    x,
+    *,
+    models: Sequence[str] = DEFAULT_MODELS,
+    margin: float | None = None,
+    boussinesq_step: int = 4,
+) -> dict[str, int]:
+    """How many wheel positions :func:`run_models` evaluates each model at (for estimates).
+
+    Parameters
+    ----------
+    scene, x, models, margin, boussinesq_step
+        As :func:`run_models`.
+
+    Returns
+    -------
+    dict
+        Model -> number of wheel positions.
+
+    Examples
+    --------
+    >>> from filters import Scene
+    >>> x = np.arange(4000) * 0.25e-3
+    >>> model_positions(Scene(load=50e3), x, models=["window", "boussinesq"], margin=0.025)
+    {'window': 3800, 'boussinesq': 950}
+    """
+    v.scene(scene)
+    x, dx = v.uniform_grid("x", x)
+    for m in models:
+        info(m)
+    _, n_span, step_b, _ = _span(x, dx, scene.semi_length, models, margin, boussinesq_step)
+    return {m: n_span // (step_b if m == "boussinesq" else 1) for m in models}
 
 
 def _common_centres(x_coarse: np.ndarray, axis: str, speed) -> np.ndarray:
@@ -220,6 +282,8 @@ def run_models(
     margin: float | None = None,
     boussinesq_step: int = 4,
     progress: bool = False,
+    max_wavenumber: float | None = None,
+    keep_going: bool = False,
 ) -> MeasuredResult:
     """Run contact models on measured roughness lines; one-third-octave output.
 
@@ -245,6 +309,15 @@ def run_models(
         Boussinesq evaluated every this many positions, >= 1.
     progress : bool, default False
         Print one line per model.
+    max_wavenumber : float or None, default None
+        Leave out the bands whose upper wavenumber edge is above this [1/m] > 0 (lines
+        refined from a coarser measurement, :func:`filters.roughness.refine`, resolve
+        only the bands of the measurement). None: every band the positions resolve.
+    keep_going : bool, default False
+        False: the first model that raises stops the run (the exception propagates).
+        True: its exception is kept in :attr:`MeasuredResult.failed` and the next model
+        runs, so that the finished models are not lost; a ``KeyboardInterrupt`` is kept
+        the same way and ends the loop.
 
     Returns
     -------
@@ -274,33 +347,26 @@ def run_models(
     x, r, dx = v.profile(x, r, lateral=lateral)
     for m in models:
         info(m)  # ValueError naming the registered models
-    if (
-        isinstance(boussinesq_step, bool)
-        or not isinstance(boussinesq_step, int)
-        or boussinesq_step < 1
-    ):
-        raise ValueError(f"boussinesq_step must be an integer >= 1, got {boussinesq_step!r}")
     axis = "wavelength" if speed is None else "frequency"
     if speed is not None:
         speed = v.positive("speed", speed)
     a = scene.semi_length
-    margin = 4.0 * a if margin is None else v.positive("margin", margin)
+    i0, n_span, step_b, margin = _span(x, dx, a, models, margin, boussinesq_step)
     lines = r if r.ndim == 2 else r[:, None]
     lat = None if lateral is None else v.finite_array("lateral", lateral)
     centre = 0 if lat is None else int(np.argmin(np.abs(lat)))
-    i0 = int(math.ceil(margin / dx - 1e-9))
-    i1 = x.size - i0
-    if i1 - i0 < 16:
-        raise ValueError(
-            f"profile too short: length {x[-1] - x[0]:.4g} m leaves {max(i1 - i0, 0)} "
-            f"positions after a margin of {margin:.4g} m at each end"
-        )
-    step_b = boussinesq_step if "boussinesq" in models else 1
-    n_span = ((i1 - i0) // step_b) * step_b
     i1 = i0 + n_span
     pos = x[i0:i1]
     kw = dict(axis=axis, speed=speed)
     c = _common_centres(pos[::step_b], axis, speed)
+    if max_wavenumber is not None:
+        max_wavenumber = v.positive("max_wavenumber", max_wavenumber)
+        c = c[bands.band_wavenumber_edges(c, **kw)[1] <= max_wavenumber * (1.0 + 1e-9)]
+        if c.size == 0:
+            raise ValueError(
+                f"no band is both resolved by the positions and below max_wavenumber = "
+                f"{max_wavenumber:.4g} 1/m"
+            )
 
     def line_levels_over(step: int) -> np.ndarray:
         """Band levels of every line over the extent of the positions pos[::step]."""
@@ -337,14 +403,27 @@ def run_models(
         step = step_b if name == "boussinesq" else 1
         p = pos[::step]
         seen = line_levels if step == 1 else line_levels_over(step)  # r over q's extent
-        if info(name).lines == "one" or lat is None:
-            q = mod.equivalent_roughness(
-                scene, x, np.ascontiguousarray(lines[:, centre]), positions=p
-            )
-            ref = seen[centre]
-        else:
-            q = mod.equivalent_roughness(scene, x, lines, positions=p, lateral=lat)
-            ref = combine_levels(*seen) - 10.0 * math.log10(lines.shape[1])
+        try:
+            if info(name).lines == "one" or lat is None:
+                q = mod.equivalent_roughness(
+                    scene, x, np.ascontiguousarray(lines[:, centre]), positions=p
+                )
+                ref = seen[centre]
+            else:
+                q = mod.equivalent_roughness(scene, x, lines, positions=p, lateral=lat)
+                ref = combine_levels(*seen) - 10.0 * math.log10(lines.shape[1])
+        except KeyboardInterrupt as exc:
+            if not keep_going:
+                raise
+            res.failed[name] = exc
+            break
+        except Exception as exc:  # noqa: BLE001 - kept for the caller (keep_going)
+            if not keep_going:
+                raise
+            res.failed[name] = exc
+            if progress:
+                print(f"{name}: failed ({type(exc).__name__}: {exc})", flush=True)
+            continue
         res.timings[name] = time.perf_counter() - t0
         lq = bands.band_levels(p, q, centres=c, **kw)[1]
         res.equivalent_level[name] = lq
@@ -378,4 +457,7 @@ def write_csv(
     columns += list(result.equivalent_level.values()) + list(result.filter_effect.values())
     columns += list(extra.values())
     comments = [*header, *(f"{k}: {val}" for k, val in result.parameters.items())]
+    for name, exc in result.failed.items():
+        why = "interrupted" if isinstance(exc, KeyboardInterrupt) else type(exc).__name__
+        comments.append(f"failed: {name} ({why}: {' '.join(str(exc).split())}); no columns")
     return _write_csv(path, names, columns, comments, digits=6, lineterminator="\n")

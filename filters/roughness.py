@@ -5,7 +5,10 @@
 - :func:`random_from_spectrum`, seeded random-phase roughness with a prescribed
   one-third-octave spectrum, e.g. one of :data:`SPECTRA` (:func:`load_spectrum`);
 - :func:`read_profile` / :func:`read_profiles`, measured profiles (distance versus
-  displacement as roughness trolleys export them) with user-declared units.
+  displacement as roughness trolleys export them) with user-declared units;
+  :func:`read_profile_lines`, a file of several lateral lines (one roughness column
+  each); :func:`refine`, band-limited refinement of a profile sampled coarser than a
+  contact model needs (1 mm trolley files).
 
 All lengths are in metres; roughness levels are in dB re 1 um.
 """
@@ -37,6 +40,8 @@ __all__ = [
     "random_from_spectrum",
     "read_profile",
     "read_profiles",
+    "read_profile_lines",
+    "refine",
 ]
 
 #: Names of the one-third-octave spectra in ``data/roughness_spectra_third_octave.csv``.
@@ -478,10 +483,10 @@ def _detect_delimiter(line: str) -> str | None:
     return None
 
 
-def _parse_table(
-    path, *, delimiter, decimal, comments: Sequence[str], columns
-) -> tuple[np.ndarray, np.ndarray, str]:
-    """Read two columns of numbers from a text table; return (distance, displacement, note)."""
+def _read_rows(
+    path, *, delimiter, decimal, comments: Sequence[str]
+) -> tuple[list[str] | None, list[list[str]], str | None, str]:
+    """The rows of numbers of a text table: (header names or None, rows, delimiter, decimal)."""
     if not isinstance(path, str | os.PathLike):
         raise TypeError(f"path must be a str or path-like, got {type(path).__name__}")
     try:
@@ -532,6 +537,29 @@ def _parse_table(
     header = None
     if header_line is not None:
         header = [f for f in _split(header_line, delim) if f]
+    return header, rows, delim, decimal
+
+
+def _column(path, rows: list[list[str]], j: int, decimal: str) -> np.ndarray:
+    """Column ``j`` of ``rows`` as floats (ValueError naming the row otherwise)."""
+    out = np.empty(len(rows))
+    for i, row in enumerate(rows):
+        try:
+            out[i] = float(row[j].replace(",", ".") if decimal == "," else row[j])
+        except ValueError:
+            raise ValueError(
+                f"{os.fspath(path)}: data row {i + 1}, column {j}: {row[j]!r} is not a number"
+            ) from None
+    return out
+
+
+def _parse_table(
+    path, *, delimiter, decimal, comments: Sequence[str], columns
+) -> tuple[np.ndarray, np.ndarray, str]:
+    """Read two columns of numbers from a text table; return (distance, displacement, note)."""
+    header, rows, delim, decimal = _read_rows(
+        path, delimiter=delimiter, decimal=decimal, comments=comments
+    )
     idx = []
     for which, col in zip(("distance", "displacement"), columns, strict=True):
         if isinstance(col, str):
@@ -552,19 +580,7 @@ def _parse_table(
             f"{os.fspath(path)}: data row {bad + 1} has {len(rows[bad])} columns; column index "
             f"{max(idx)} was asked for"
         )
-
-    def column(j: int) -> np.ndarray:
-        out = np.empty(len(rows))
-        for i, row in enumerate(rows):
-            try:
-                out[i] = float(row[j].replace(",", ".") if decimal == "," else row[j])
-            except ValueError:
-                raise ValueError(
-                    f"{os.fspath(path)}: data row {i + 1}, column {j}: {row[j]!r} is not a number"
-                ) from None
-        return out
-
-    d, z = column(idx[0]), column(idx[1])
+    d, z = _column(path, rows, idx[0], decimal), _column(path, rows, idx[1], decimal)
     note = f"delimiter {delim!r}, decimal {decimal!r}, columns {idx}"
     return d, z, note
 
@@ -836,3 +852,194 @@ def read_profiles(
     n = int(math.floor((stop - start) / dx0 * (1 + 1e-12))) + 1
     xg = start + dx0 * np.arange(n)
     return xg, np.column_stack([np.interp(xg, x, r) for x, r in lines])
+
+
+#: A header name of a roughness column that gives its lateral position: a number with an
+#: optional unit (mm or m), optionally after "y", "y=" or "y_" (``y=-8mm``, ``-8``, ``y_0``).
+_LATERAL_NAME = re.compile(
+    r"^(?:y\s*[=_]?\s*)?([+-]?(?:\d+(?:[.,]\d*)?|[.,]\d+))\s*(mm|m)?$", re.IGNORECASE
+)
+
+#: Units of lateral positions in a header, and their size in metres.
+LATERAL_UNITS = {"m": 1.0, "mm": 1e-3}
+
+
+def _lateral_from_names(name: str, names: Sequence[str], unit: str) -> np.ndarray | None:
+    """Lateral positions [m] named by the header of the roughness columns, or None."""
+    y = []
+    for n in names:
+        m = _LATERAL_NAME.match(n.strip())
+        if m is None:
+            return None
+        scale = LATERAL_UNITS[(m.group(2) or unit).lower()]
+        y.append(float(m.group(1).replace(",", ".")) * scale)
+    y = np.array(y)
+    if y.size > 1 and not np.all(np.diff(y) > 0):
+        raise ValueError(
+            f"{name}: the header gives lateral positions {names} [{unit} unless written], "
+            "which are not strictly increasing (order the columns from one side to the other)"
+        )
+    return y
+
+
+def read_profile_lines(
+    path: str | os.PathLike,
+    *,
+    distance_unit: str,
+    displacement_unit: str,
+    lateral_unit: str = "mm",
+    delimiter: str | None = None,
+    decimal: str | None = None,
+    comments: Sequence[str] = ("#", "%", "//", "!"),
+    resample: bool = False,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+    """Read a file of several measured roughness lines: distance, then one column per line.
+
+    The table is read as by :func:`read_profile` (comments, header, delimiter and decimal
+    mark detected, units declared and checked for every line): column 0 is the distance
+    and every further column the roughness of one lateral line (EN 15610 measures
+    several lines across the running band). Every row must have the same number of
+    columns.
+
+    The lateral positions may come from the header: when every roughness column's name
+    is a number with an optional unit, optionally after ``y``, ``y=`` or ``y_`` (e.g.
+    ``distance_mm;y=-8mm;y=0mm;y=8mm``, or ``x -8 0 8`` with ``lateral_unit``), they are
+    returned; otherwise None (the caller gives them).
+
+    Parameters
+    ----------
+    path : str or path-like
+        Text file (as :func:`read_profile`).
+    distance_unit, displacement_unit : str
+        Units of the distance and roughness columns, one of :data:`UNITS`.
+    lateral_unit : {"mm", "m"}, default "mm"
+        Unit of header positions written without a unit.
+    delimiter, decimal, comments, resample
+        As :func:`read_profile` (``resample`` applies to the shared distance column).
+
+    Returns
+    -------
+    x : ndarray
+        Distance [m], uniform ascending.
+    r : ndarray
+        Roughness [m], shape ``(len(x), lines)``.
+    lateral : ndarray or None
+        Lateral position of each line [m] from the header, strictly increasing; None when
+        the header does not give them.
+
+    Raises
+    ------
+    ValueError
+        As :func:`read_profile`; rows of different lengths; header positions not
+        strictly increasing.
+
+    References
+    ----------
+    EN 15610:2019 (roughness measured on several lines across the running band).
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> p = pathlib.Path(tempfile.mkdtemp()) / "lines.csv"
+    >>> _ = p.write_text("x_mm;y=-8mm;y=0mm;y=8mm\\n0;1;2;3\\n1;-1;-2;-3\\n2;1;2;3\\n")
+    >>> x, r, y = read_profile_lines(p, distance_unit="mm", displacement_unit="um")
+    >>> r.shape, (y * 1e3).tolist(), float(r[1, 2])
+    ((3, 3), [-8.0, 0.0, 8.0], -3e-06)
+    """
+    _unit("distance_unit", distance_unit)
+    _unit("displacement_unit", displacement_unit)
+    if lateral_unit not in LATERAL_UNITS:
+        raise ValueError(
+            f"lateral_unit must be one of {sorted(LATERAL_UNITS)}, got {lateral_unit!r}"
+        )
+    if not isinstance(resample, bool):
+        raise TypeError(f"resample must be a bool, got {type(resample).__name__}")
+    if isinstance(comments, str) or not all(isinstance(c, str) and c for c in comments):
+        raise TypeError(f"comments must be a sequence of non-empty str, got {comments!r}")
+    if delimiter is not None and delimiter.isspace():
+        delimiter = None
+    name = os.fspath(path) if isinstance(path, str | os.PathLike) else repr(path)
+    header, rows, _, dec = _read_rows(
+        path, delimiter=delimiter, decimal=decimal, comments=tuple(comments)
+    )
+    ncol = len(rows[0])
+    bad = next((i for i, row in enumerate(rows) if len(row) != ncol), None)
+    if bad is not None:
+        raise ValueError(
+            f"{name}: data row {bad + 1} has {len(rows[bad])} columns, the first row {ncol} "
+            "(every row: the distance and one roughness value per line)"
+        )
+    if ncol < 2:
+        raise ValueError(f"{name}: needs a distance column and at least one roughness column")
+    d = _column(path, rows, 0, dec) * UNITS[distance_unit.strip()]
+    zu = UNITS[displacement_unit.strip()]
+    xs, lines = None, []
+    for j in range(1, ncol):
+        x, r = _uniformise(
+            name, d, _column(path, rows, j, dec) * zu, resample=resample, spacing=None
+        )
+        _plausible(f"{name}, column {j}", x, r, distance_unit, displacement_unit)
+        xs = x
+        lines.append(r)
+    lateral = None
+    if header is not None and len(header) == ncol:
+        lateral = _lateral_from_names(name, header[1:], lateral_unit)
+    return xs, np.column_stack(lines), lateral
+
+
+def refine(x: ArrayLike, r: ArrayLike, *, factor: int) -> tuple[np.ndarray, np.ndarray]:
+    """A uniformly sampled profile refined ``factor`` times by band-limited interpolation.
+
+    The new grid is ``x[0] + j dx / factor``, j = 0 ... (N - 1) factor: it ends at the
+    last sample and holds every original sample. Between them the profile is
+    interpolated by ``scipy.signal.resample_poly(r, factor, 1, padtype="line")``, a
+    Kaiser-windowed sinc (low-pass at the original Nyquist wavenumber 1 / (2 dx)): the
+    content the samples resolve is kept (relative error about 1e-3 at 8 samples per
+    wavelength, 10 samples or more from the ends), and nothing is added at shorter
+    wavelengths, which the measurement does not resolve. The first and last 10 original
+    samples carry the filter's end transients (a few % of the amplitude); a model's
+    margin at the profile ends (several a) lies beyond them.
+
+    Why: roughness trolleys commonly export 1 mm samples, coarser than the 20 samples
+    per contact length 2a the sampled models need
+    (:data:`filters._validate.MIN_SAMPLES_PER_CONTACT`; 2a is about 11 mm for a 0.92 m
+    wheel at 50 kN, so dx <= 0.55 mm).
+
+    Parameters
+    ----------
+    x : array_like
+        Uniform ascending grid [m], at least 2 samples.
+    r : array_like
+        Roughness [m], 1-D ``(len(x),)`` or 2-D ``(len(x), lines)``.
+    factor : int
+        Refinement, an integer >= 1 (1 returns the input).
+
+    Returns
+    -------
+    x, r : ndarray
+        The refined grid [m] and roughness [m] (same number of dimensions as ``r``).
+
+    Examples
+    --------
+    A cosine at 8 samples per wavelength, refined 4 times, is the cosine to 0.2 %:
+
+    >>> x = np.arange(400) * 1e-3
+    >>> xf, rf = refine(x, np.cos(2 * np.pi * x / 8e-3), factor=4)
+    >>> xf.size, round(float(xf[1] - xf[0]) * 1e3, 6)
+    (1597, 0.25)
+    >>> inner = slice(40, -40)
+    >>> bool(np.max(np.abs(rf - np.cos(2 * np.pi * xf / 8e-3))[inner]) < 2e-3)
+    True
+    """
+    from scipy.signal import resample_poly
+
+    x, dx = v.uniform_grid("x", x)
+    arr = v.finite_array("r", r, ndim=None)
+    if arr.ndim not in (1, 2) or arr.shape[0] != x.size:
+        raise ValueError(f"r must have shape (len(x),) or (len(x), lines), got {arr.shape}")
+    factor = v.integer("factor", factor, 1)
+    if factor == 1:
+        return x, arr
+    n = (x.size - 1) * factor + 1
+    fine = resample_poly(arr, factor, 1, axis=0, padtype="line")[:n]
+    return x[0] + np.arange(n) * (dx / factor), fine

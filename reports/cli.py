@@ -7,8 +7,10 @@ application sits on top):
 ============  ========================  ==================================================
 layer         module                    commands
 ============  ========================  ==================================================
-filters       :mod:`filters.cli`        ``filter``, ``measured``, ``interaction`` (their
-                                        plots passed in from :mod:`reports`)
+filters       :mod:`filters.cli`        ``filter``, ``measured``, ``table``,
+                                        ``interaction`` (their plots passed in from
+                                        :mod:`reports`, the automatic model choice from
+                                        :mod:`validation.select`)
 validation    :mod:`validation.cli`     ``reference``
 reports       this module               ``demo``, ``report``
 ============  ========================  ==================================================
@@ -200,6 +202,20 @@ def _plot_filter_effect(path, runs, *, axis, title) -> Path:
     return plot_filter_effect(path, runs, axis=axis, title=title)
 
 
+def _plot_table(path, csv_path, *, title) -> Path:
+    from .figures import plot_contact_filter_table
+
+    return plot_contact_filter_table(path, csv_path, title=title)
+
+
+def _select_model(scene, x, r, *, tolerance_dB):
+    """The validation layer's model choice (:func:`validation.select.recommend`), imported
+    when a command asks for it."""
+    from validation.select import recommend
+
+    return recommend(scene, x, r, tolerance_dB=tolerance_dB)
+
+
 def build_app_parser() -> argparse.ArgumentParser:
     """The ``contact-filters`` parser: every layer's commands (module docstring)."""
     import filters.cli
@@ -222,6 +238,8 @@ def build_app_parser() -> argparse.ArgumentParser:
         plot_filter_effect=_plot_filter_effect,
         plot_measured=_plot_measured,
         plot_interaction=_plot_interaction,
+        plot_table=_plot_table,
+        select_model=_select_model,
     )
     validation.cli.register(sub)
     register(sub)

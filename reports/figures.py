@@ -21,6 +21,7 @@ __all__ = [
     "plot_load_vs_amplitude",
     "plot_band_curves",
     "plot_filter_effect",
+    "plot_contact_filter_table",
     "plot_fig5",
     "plot_fig6",
     "plot_fig8",
@@ -131,6 +132,44 @@ def plot_filter_effect(path: Path, runs, *, axis: str, title: str) -> Path:
         ax.invert_xaxis()
     ax.set_ylabel("filter effect [dB]")
     ax.set_title(title)
+    ax.legend(fontsize=8)
+    return _save(fig, path)
+
+
+def plot_contact_filter_table(path: Path, csv_path: Path, *, title: str = "") -> Path:
+    """A contact-filter table (the CSV of :meth:`filters.table.ContactFilterTable.to_csv`):
+    filter effect [dB] against the nominal wavelength band [mm], one line per (diameter,
+    load) column, the spread between realisations as error bars (+- one standard
+    deviation); empty (nan) bands are absent."""
+    data = read_csv(csv_path)
+    labels = data["band_nominal_mm"]
+    pairs = [k[len("effect_dB_") :] for k in data if k.startswith("effect_dB_")]
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(8.0, 4.8))
+    for tag in pairs:
+        eff = np.array(data[f"effect_dB_{tag}"], dtype=float)
+        eff[~np.isfinite(eff)] = np.nan  # empty bands (and -inf: no output power) absent
+        spread = np.array(data[f"spread_dB_{tag}"], dtype=float)
+        yerr = np.where(np.isfinite(spread) & np.isfinite(eff), spread, 0.0)
+        d, p = tag.split("_")
+        ax.errorbar(
+            labels,
+            eff,
+            yerr=yerr if np.any(yerr > 0) else None,
+            marker="o",
+            ms=3,
+            capsize=2,
+            label=f"D = {d[1:-2]} mm, P = {p[1:-2]} kN",
+        )
+    ax.set_xscale("log")
+    ax.invert_xaxis()
+    mantissa = np.round(labels / 10.0 ** np.floor(np.log10(labels)), 6)
+    shown = labels[np.isin(mantissa, (1.0, 2.0, 5.0))]  # the 1-2-5 labels of the list
+    ax.set_xticks(shown, [f"{v:g}" for v in shown])
+    ax.minorticks_off()
+    ax.set_xlabel("wavelength band, nominal centre [mm] (CNOSSOS-EU / EN ISO 3095 list)")
+    ax.set_ylabel("contact filter [dB]")
+    ax.set_title(title or "Contact-filter table")
     ax.legend(fontsize=8)
     return _save(fig, path)
 

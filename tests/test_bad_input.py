@@ -29,8 +29,11 @@ from filters import (
     ContactEdgeError,
     ResolutionError,
     Scene,
+    analysis,
+    bands,
     dprs,
     mattress,
+    measured,
     models,
     remington,
     roughness,
@@ -68,6 +71,12 @@ def workdir(tmp_path, monkeypatch):
     xn = x + 0.1 * np.sin(x)  # steps 0.15 .. 0.35 mm: not uniform
     (tmp_path / "nonuniform.txt").write_text(_profile_text(xn, r))
     (tmp_path / "short.txt").write_text(_profile_text(x[:40], r[:40]))
+    xc = np.arange(400) * 5.0  # 5 mm: 2 samples per contact length, too coarse to refine
+    (tmp_path / "coarse.txt").write_text(_profile_text(xc, np.cos(2 * np.pi * xc / 200.0)))
+    lines = "\n".join(f"{a:.2f} {b:.5f} {0.5 * b:.5f} {-b:.5f}" for a, b in zip(x, r, strict=True))
+    (tmp_path / "columns.txt").write_text(lines + "\n")
+    (tmp_path / "columns_desc.txt").write_text("x y=8mm y=0mm y=-8mm\n" + lines + "\n")
+    (tmp_path / "ragged.txt").write_text(lines + "\n1000.25 0.1 0.2\n")
     (tmp_path / "afile").write_text("not a folder\n")
     (tmp_path / "adir").mkdir()
     (tmp_path / "adir" / "keep.txt").write_text("unchanged\n")
@@ -91,6 +100,7 @@ _FC = ["filter", "--shape", "cosine", "--models", "window"]
 _FP = ["filter", "--profile", "good.txt", "--distance-unit", "mm", "--displacement-unit", "um"]
 _M = ["measured", "--distance-unit", "mm", "--displacement-unit", "um", "--models", "window"]
 _I = ["interaction", "--case", "dipped_joint", "--duration", "0.005"]
+_T = ["table", "--model", "window", "--length", "0.1m", "--realisations", "1"]
 _OUT = ["--out", "out"]
 
 CLI_CASES = [
@@ -555,6 +565,170 @@ CLI_CASES = [
         "--out 'afile'",
         2,
     ),
+    # units, the speed (issue 14 item 4)
+    (
+        "filter-speed-bare-km-h",
+        [*_FC, "--axis", "frequency", "--speed", "100", *_OUT],
+        "--speed: a bare number is m/s, and 100 m/s = 360 km/h",
+        2,
+    ),
+    (
+        "filter-speed-unknown-unit",
+        [*_FC, "--axis", "frequency", "--speed", "60mph", *_OUT],
+        "--speed: unknown unit 'mph'",
+        2,
+    ),
+    ("filter-load-unknown-unit", [*_FC, "--load", "5t", *_OUT], "--load: unknown unit 't'", 2),
+    ("filter-rail-radius-nan", [*_FC, "--rail-radius", "nanmm", *_OUT], "--rail-radius", 2),
+    (
+        "measured-speed-bare-km-h",
+        [*_M, "good.txt", "--speed", "120", *_OUT],
+        "--speed: a bare number is m/s, and 120 m/s = 432 km/h",
+        2,
+    ),
+    (
+        "measured-speed-twice",
+        [*_M, "good.txt", "--speed", "100km/h", "--speed-kmh", "100", *_OUT],
+        "not allowed with argument --speed",
+        2,
+    ),
+    (
+        "interaction-speed-bare-km-h",
+        [*_I, "--speed", "140", *_OUT],
+        "--speed: a bare number is m/s",
+        2,
+    ),
+    # coarse files and several columns (issue 14 item 4)
+    (
+        "filter-profile-too-coarse-to-refine",
+        [*_F, "--profile", "coarse.txt", "--distance-unit", "mm", "--displacement-unit", "um"]
+        + _OUT,
+        "is not refined (check --distance-unit)",
+        2,
+    ),
+    (
+        "measured-too-coarse-to-refine",
+        [*_M, "coarse.txt", *_OUT],
+        "FILE 'coarse.txt': its spacing dx = 0.005 m",
+        2,
+    ),
+    (
+        "measured-columns-without-positions",
+        [*_M, "columns.txt", *_OUT],
+        "FILE 'columns.txt' holds 3 roughness columns (lateral lines): give their positions",
+        2,
+    ),
+    (
+        "measured-columns-lateral-count",
+        [*_M, "columns.txt", "--lateral=-8,8", *_OUT],
+        "--lateral gives 2 positions for 3 columns",
+        2,
+    ),
+    (
+        "measured-columns-header-decreasing",
+        [*_M, "columns_desc.txt", *_OUT],
+        "which are not strictly increasing",
+        2,
+    ),
+    (
+        "measured-columns-ragged",
+        [*_M, "ragged.txt", "--lateral=-8,0,8", *_OUT],
+        "has 3 columns, the first row 4",
+        2,
+    ),
+    (
+        "measured-columns-lateral-far",
+        [*_M, "columns.txt", "--lateral=-800,0,800", *_OUT],
+        "--lateral: |y| = 0.8 m is beyond",
+        2,
+    ),
+    # --models auto (issue 14 item 5)
+    (
+        "filter-tolerance-without-auto",
+        [*_FC, "--tolerance", "1", *_OUT],
+        "--tolerance applies to --models auto only",
+        2,
+    ),
+    (
+        "filter-tolerance-zero",
+        [*_F, "--shape", "cosine", "--models", "auto", "--tolerance", "0", *_OUT],
+        "--tolerance: must be > 0 [dB]",
+        2,
+    ),
+    (
+        "filter-auto-in-a-list",
+        [*_F, "--shape", "cosine", "--models", "auto,window", *_OUT],
+        "unknown model 'auto'",
+        2,
+    ),
+    (
+        "measured-tolerance-without-auto",
+        [*_M, "good.txt", "--tolerance", "1", *_OUT],
+        "--tolerance applies to --models auto only",
+        2,
+    ),
+    # table (issue 14 item 3)
+    (
+        "table-diameter-bare-mm",
+        [*_T, "--wheel-diameter", "920", *_OUT],
+        "--wheel-diameter 920 m is outside the plausible 0.2 - 1.5 m; a bare number is m: "
+        "write 920mm",
+        2,
+    ),
+    (
+        "table-diameter-out-of-range",
+        [*_T, "--wheel-diameter", "3m", *_OUT],
+        "--wheel-diameter 3 m is outside the plausible 0.2 - 1.5 m",
+        2,
+    ),
+    (
+        "table-diameter-unknown-unit",
+        [*_T, "--wheel-diameter", "36in", *_OUT],
+        "--wheel-diameter: unknown unit 'in'",
+        2,
+    ),
+    (
+        "table-diameter-twice",
+        [*_T, "--wheel-diameter", "920mm,0.92", *_OUT],
+        "--wheel-diameter: lists a value more than once",
+        2,
+    ),
+    ("table-diameter-empty", [*_T, "--wheel-diameter", ",", *_OUT], "--wheel-diameter", 2),
+    (
+        "table-load-bare-kN",
+        [*_T, "--load", "50", *_OUT],
+        "--load 50 N is outside the plausible 1000 - 500000 N; a bare number is N: write 50kN",
+        2,
+    ),
+    ("table-load-negative", [*_T, "--load=-5kN", *_OUT], "--load: must be > 0 [N]", 2),
+    (
+        "table-rail-radius-bare-mm",
+        [*_T, "--rail-radius", "300", *_OUT],
+        "--rail-radius 300 m is outside the plausible 0.02 - 20 m; a bare number is m: write 300mm",
+        2,
+    ),
+    ("table-unknown-model", [*_T[:1], "--model", "nope", *_OUT], "unknown model 'nope'", 2),
+    ("table-unknown-spectrum", [*_T, "--spectrum", "nope", *_OUT], "--spectrum: invalid", 2),
+    (
+        "table-realisations-zero",
+        [*_T, "--realisations", "0", *_OUT],
+        "--realisations: must be an integer >= 1",
+        2,
+    ),
+    ("table-seed-negative", [*_T, "--seed", "-1", *_OUT], "--seed: must be an integer >= 0", 2),
+    (
+        "table-length-too-short",
+        [*_T, "--length", "0.1mm", *_OUT],
+        "--length = 0.0001 m holds 2 samples",
+        2,
+    ),
+    (
+        "table-tolerance-without-auto",
+        [*_T, "--tolerance", "1", *_OUT],
+        "--tolerance applies to --model auto only",
+        2,
+    ),
+    ("table-out-is-a-file", [*_T, "--out", "afile"], "--out 'afile': exists and is not a", 2),
     # the application
     ("unknown-command", ["plot"], "COMMAND: invalid choice: 'plot'", 2),
     (
@@ -603,6 +777,63 @@ def _two_lines(y0, y1) -> dict:
 
 
 API_CASES = [
+    # issue 14: refinement, files of several lines, band limits, positions
+    (
+        "refine-factor-zero",
+        lambda: roughness.refine(X, COS, factor=0),
+        ValueError,
+        "factor must be >= 1",
+    ),
+    (
+        "refine-shape",
+        lambda: roughness.refine(X, COS[:10], factor=2),
+        ValueError,
+        "r must have shape (len(x),) or (len(x), lines)",
+    ),
+    (
+        "refine-non-uniform",
+        lambda: roughness.refine(X**3, COS, factor=2),
+        ValueError,
+        "x",
+    ),
+    (
+        "lines-lateral-unit",
+        lambda: roughness.read_profile_lines(
+            ROOT / "pyproject.toml", distance_unit="mm", displacement_unit="um", lateral_unit="in"
+        ),
+        ValueError,
+        "lateral_unit must be one of",
+    ),
+    (
+        "band-edges-negative-centre",
+        lambda: bands.band_wavenumber_edges([-0.01]),
+        ValueError,
+        "centres must be > 0",
+    ),
+    (
+        "run-profile-max-wavenumber-zero",
+        lambda: analysis.run_profile(SCENE, X, COS, models=["window"], max_wavenumber=0.0),
+        ValueError,
+        "max_wavenumber must be > 0",
+    ),
+    (
+        "run-models-max-wavenumber-below-every-band",
+        lambda: measured.run_models(SCENE, X, COS, models=["window"], max_wavenumber=1.0),
+        ValueError,
+        "no band is both resolved",
+    ),
+    (
+        "model-positions-short",
+        lambda: measured.model_positions(SCENE, X[:100], models=["window"]),
+        ValueError,
+        "profile too short",
+    ),
+    (
+        "model-positions-unknown-model",
+        lambda: measured.model_positions(SCENE, X, models=["nope"]),
+        ValueError,
+        "unknown model 'nope'",
+    ),
     ("scene-load-beyond-hertz", lambda: Scene(load=1e12), ValueError, "load = 1e+12 N"),
     ("scene-approach-beyond-hertz", lambda: Scene(approach=1.0), ValueError, "approach = 1 m"),
     ("scene-load-zero", lambda: Scene(load=0.0), ValueError, "load must be > 0"),

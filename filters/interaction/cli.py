@@ -6,8 +6,9 @@ writes ``<out>/interaction_time.csv`` and ``<out>/interaction_bands.csv``, and
 :func:`reports.profile_figures.plot_interaction`). ``--profile FILE`` reads a roughness
 profile instead (:func:`filters.roughness.read_profile`: distance and roughness columns
 in the units given by ``--distance-unit`` and ``--displacement-unit``, default m;
-resampled to a uniform grid). All other values are SI, as in the project's main CLI:
-``--speed`` [m/s], ``--load`` [N].
+resampled to a uniform grid). ``--speed`` and ``--load`` take a unit as in every command
+(``--speed 100km/h``, ``--load 50kN``; :mod:`filters._cli`), bare numbers are SI (m/s, N);
+a bare speed above 350 km/h is refused as a km/h value without its unit.
 """
 
 from __future__ import annotations
@@ -30,7 +31,7 @@ DESCRIPTION = (
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     """Add the options of the interaction command to parser ``p``."""
-    from .._cli import in_range, integer, positive
+    from .._cli import in_range, integer, positive, quantity, speed
     from .cases import CASES
     from .contact import contacts, prefilters
 
@@ -49,15 +50,16 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument(
         "--speed",
-        type=positive("m/s"),
+        type=speed,
         default=None,
-        help="train speed [m/s] > 0 (default: the case's)",
+        help="train speed, with its unit (100km/h) or in m/s (default: the case's; a bare "
+        "number above 350 km/h is refused)",
     )
     p.add_argument(
         "--load",
-        type=positive("N"),
+        type=quantity("force"),
         default=None,
-        help="static wheel load [N] > 0 (default: the case's)",
+        help="static wheel load [N] > 0, or with a unit (50kN) (default: the case's)",
     )
     p.add_argument(
         "--contact",

@@ -90,3 +90,20 @@ def test_bad_inputs():
     with pytest.raises(ValueError, match="questions"):
         x = np.arange(2000) * 1e-4
         analysis.run_profile(S40, x, np.zeros(x.size), models=["window"], questions=("x",))
+
+
+def test_run_profile_max_wavenumber_keeps_the_bands_below_it():
+    """run_profile(max_wavenumber=k) shall report the bands whose upper wavenumber edge is
+    at most k, with the values of the full run, on the positions of profile_positions."""
+    s = Scene(load=50e3)
+    x = np.arange(8001) * 2.5e-4
+    r = roughness.random_from_spectrum(x, spectrum="wheel_cast_iron_block", seed=5)
+    (full,) = analysis.run_profile(s, x, r, models=["window"], questions=("load",))
+    (cut,) = analysis.run_profile(
+        s, x, r, models=["window"], questions=("load",), max_wavenumber=1 / 4e-3
+    )
+    keep = full.band_centres * 10**-0.05 >= 4e-3 * (1 - 1e-9)
+    assert 0 < keep.sum() < full.band_centres.size
+    assert_allclose(cut.band_centres, full.band_centres[keep], rtol=1e-12, atol=0)
+    assert_allclose(cut.filter_effect, full.filter_effect[keep], rtol=1e-9, atol=0, equal_nan=True)
+    assert_allclose(cut.positions, analysis.profile_positions(s, x), rtol=0, atol=0)

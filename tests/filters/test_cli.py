@@ -1,4 +1,4 @@
-"""The filters layer's commands (filters/cli.py): filter, measured, interaction.
+"""The filters layer's commands (filters/cli.py): filter, measured, table, interaction.
 
 The commands run here on a parser of their own, with recording plot callbacks instead of
 the reports layer's figures (the application with its figures: tests/reports/test_cli.py).
@@ -6,13 +6,16 @@ the reports layer's figures (the application with its figures: tests/reports/tes
 
 import argparse
 import csv
+import dataclasses
 import math
+import types
 
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
+from scipy import integrate, special
 
-from filters import cli
+from filters import ConvergenceError, Scene, _cli, cli, models, roughness
 
 
 class Recorder:
@@ -42,12 +45,13 @@ def column(path, name):
     return np.array([float(row[name]) for row in read_table(path)])
 
 
-def test_register_adds_the_three_commands():
-    """register shall add exactly filter, measured and interaction, each with a handler."""
+def test_register_adds_the_four_commands():
+    """register shall add exactly filter, measured, table and interaction, each with a
+    handler."""
     p = argparse.ArgumentParser(prog="contact-filters")
     sub = p.add_subparsers(dest="command", required=True)
     cli.register(sub)
-    assert set(sub.choices) == {"filter", "measured", "interaction"}
+    assert set(sub.choices) == {"filter", "measured", "table", "interaction"}
     for name, sp in sub.choices.items():
         assert callable(sp.get_default("_run")), name
 
@@ -192,3 +196,377 @@ def test_measured_reports_bad_input(tmp_path, capsys, cosine_lines):
     argv = ["measured", *wheel, "--distance-unit", "mm", "--displacement-unit", "um"]
     assert run([*argv, "--out", str(tmp_path / "o")]) == 2
     assert "--lateral" in capsys.readouterr().err
+
+
+# --- quantities with units (issue 14 item 4) ------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("kind", "text", "si", "unit"),
+    [
+        ("length", "920mm", 0.92, "mm"),
+        ("length", "0.92 m", 0.92, "m"),
+        ("length", "0.92", 0.92, None),
+        ("force", "50kN", 50e3, "kN"),
+        ("force", "5e4", 5e4, None),
+        ("speed", "100km/h", 100 / 3.6, "km/h"),
+        ("speed", "100 KMH", 100 / 3.6, "km/h"),
+        ("speed", "27.5m/s", 27.5, "m/s"),
+    ],
+)
+def test_quantity_with_a_unit(kind, text, si, unit):
+    """A value with a unit shall be converted to SI and remember its unit; a bare number
+    is SI."""
+    q = _cli.quantity(kind)(text)
+    assert float(q) == pytest.approx(si, rel=1e-12) and q.unit == unit
+
+
+def test_bare_speed_typical_of_km_h_is_questioned():
+    """``--speed 100`` (360 km/h if m/s) shall be refused with the hint to write the unit;
+    the fastest service speed given bare (97 m/s = 349 km/h) and any speed with its unit
+    shall be accepted."""
+    with pytest.raises(argparse.ArgumentTypeError, match=r"100km/h, or 100m/s"):
+        _cli.speed("100")
+    assert _cli.speed("97") == 97.0
+    assert _cli.speed("100m/s") == 100.0
+    assert _cli.speed("360km/h") == pytest.approx(100.0)
+    with pytest.raises(argparse.ArgumentTypeError, match="unknown unit 'mph'"):
+        _cli.speed("60mph")
+
+
+def test_speed_is_given_the_same_way_in_filter_and_measured(tmp_path, cosine_lines):
+    """``--speed 100km/h`` shall give the same bands as ``--speed 27.777...`` (m/s) in
+    filter, and as the old ``--speed-kmh 100`` in measured."""
+    argv = ["filter", "--shape", "cosine", "--models", "window", "--axis", "frequency"]
+    assert run([*argv, "--speed", "100km/h", "--out", str(tmp_path / "a")]) == 0
+    assert run([*argv, "--speed", str(100 / 3.6), "--out", str(tmp_path / "b")]) == 0
+    assert (tmp_path / "a" / "filter_effect.csv").read_text() == (
+        tmp_path / "b" / "filter_effect.csv"
+    ).read_text()
+    files = _write_lines(tmp_path, cosine_lines.x, cosine_lines.r[:, 1:2], "m")
+    argv = ["measured", *files, "--distance-unit", "mm", "--displacement-unit", "um"]
+    argv += ["--models", "window", "--margin", str(cosine_lines.margin)]
+    assert run([*argv, "--speed", "100km/h", "--out", str(tmp_path / "c")]) == 0
+    assert run([*argv, "--speed-kmh", "100", "--out", str(tmp_path / "d")]) == 0
+    c, d = (column(tmp_path / o / "measured_bands.csv", "frequency_Hz") for o in "cd")
+    assert_allclose(c, d, rtol=1e-12, atol=0)
+    assert c.size > 5
+
+
+# --- coarse trolley files (issue 14 item 4) -------------------------------------------------
+
+
+def _window_band_effect(a: float, dx: float, centre: float) -> float:
+    """Band average [dB] over the wavenumbers of a wavelength band of the window model's
+    transfer on samples dx apart, |sinc(2a kappa) sinc^2(kappa dx)|^2 (seed Eq. 13 over the
+    linear interpolant the model integrates), by adaptive quadrature."""
+    k0, k1 = 10**-0.05 / centre, 10**0.05 / centre
+    notches = [n / (2 * a) for n in range(1, 50) if k0 < n / (2 * a) < k1]
+    val, _ = integrate.quad(
+        lambda k: (np.sinc(2 * a * k) * np.sinc(k * dx) ** 2) ** 2,
+        k0,
+        k1,
+        points=notches or None,
+        limit=200,
+    )
+    return 10 * math.log10(val / (k1 - k0))
+
+
+def test_one_mm_trolley_file_is_refined_and_filtered_exactly(tmp_path, capsys):
+    """A 20 m trolley file sampled at 1 mm (coarser than the 0.53 mm the 50 kN contact
+    needs) shall be refined automatically, saying so on stderr, and the window filter
+    through it shall give its band-averaged |H|^2 within 0.5 dB (the issue's tolerance;
+    measured <= 0.16 dB over three seeds: one non-periodic record) in every band reported,
+    which are the bands with at least 4 file samples per wavelength (5 mm ... 1 m)."""
+    x = np.arange(20001) * 1e-3
+    r = roughness.random_from_spectrum(x, spectrum="cnossos_rail_average_network", seed=1)
+    f = tmp_path / "trolley_1mm.csv"
+    f.write_text(
+        "distance_mm;roughness_um\n"
+        + "\n".join(f"{a * 1e3:.1f};{b * 1e6:.5f}" for a, b in zip(x, r, strict=True))
+    )
+    argv = ["filter", "--profile", str(f), "--distance-unit", "mm", "--displacement-unit", "um"]
+    assert (
+        run([*argv, "--models", "window", "--questions", "load", "--out", str(tmp_path / "o")]) == 0
+    )
+    err = capsys.readouterr().err
+    assert "sampled at dx = 1 mm, coarser than the 20 samples per contact" in err
+    assert "refined 2x to 0.5 mm" in err and "bands reaching below 4 mm" in err
+    centres = column(tmp_path / "o" / "filter_effect.csv", "wavelength_m")
+    effect = column(tmp_path / "o" / "filter_effect.csv", "filter_effect_window_dB")
+    assert centres.min() * 10**-0.05 >= 4e-3 * (1 - 1e-9), "no band below 4 file samples"
+    assert 4.4e-3 < centres.min() < 5.1e-3 and np.all(np.isfinite(effect))
+    a = Scene(load=50e3).semi_length
+    exact = np.array([_window_band_effect(a, 0.5e-3, c) for c in centres])
+    assert exact.min() < -20, "the check reaches into the attenuation"
+    assert_allclose(effect, exact, rtol=0, atol=0.5, err_msg="window through a 1 mm file")
+
+
+def test_resample_refines_a_coarse_file_too(tmp_path, capsys):
+    """--resample shall accept the same coarse file (refining it, with the message)."""
+    x_mm = np.arange(3001) * 1.0
+    f = tmp_path / "t.txt"
+    f.write_text("\n".join(f"{a:.1f} {np.cos(2 * np.pi * a / 40.0):.6f}" for a in x_mm))
+    argv = ["filter", "--profile", str(f), "--distance-unit", "mm", "--displacement-unit", "um"]
+    assert run([*argv, "--resample", "--models", "window", "--out", str(tmp_path / "o")]) == 0
+    assert "refined 2x" in capsys.readouterr().err
+    assert column(tmp_path / "o" / "profile_results.csv", "x_c_m")[1] == pytest.approx(
+        0.0005 + column(tmp_path / "o" / "profile_results.csv", "x_c_m")[0], rel=1e-9
+    )
+
+
+# --- several roughness columns in one file (issue 14 item 4) -----------------------------
+
+
+def _write_columns(path, x, r, header):
+    rows = [
+        ";".join([f"{xi * 1e3:.6f}", *(f"{v * 1e6:.9f}" for v in row)])
+        for xi, row in zip(x, r, strict=True)
+    ]
+    path.write_text((header + "\n" if header else "") + "\n".join(rows))
+    return str(path)
+
+
+def test_measured_reads_a_file_of_several_lines(tmp_path, cosine_lines, capsys):
+    """One file with a roughness column per lateral line (positions in the header, or by
+    --lateral) shall give the same table as one file per line."""
+    x, r, m = cosine_lines.x, cosine_lines.r, str(cosine_lines.margin)
+    common = ["--distance-unit", "mm", "--displacement-unit", "um", "--margin", m]
+    common += ["--models", "window,dprs"]
+    separate = _write_lines(tmp_path, x, r, "w")
+    assert (
+        run(["measured", *separate, "--lateral=-8,0,8", *common, "--out", str(tmp_path / "a")]) == 0
+    )
+    head = _write_columns(tmp_path / "h.csv", x, r, "distance_mm;y=-8mm;y=0mm;y=8mm")
+    assert run(["measured", head, *common, "--out", str(tmp_path / "b")]) == 0
+    assert "3 lateral lines at y = -8, 0, 8 mm" in capsys.readouterr().err
+    bare = _write_columns(tmp_path / "n.csv", x, r, "")
+    assert run(["measured", bare, "--lateral=-8,0,8", *common, "--out", str(tmp_path / "c")]) == 0
+    for name in ("input_level_dB_re_1um", "window_filter_effect_dB", "dprs_filter_effect_dB"):
+        ref = column(tmp_path / "a" / "measured_bands.csv", name)
+        for o in "bc":
+            assert_allclose(
+                column(tmp_path / o / "measured_bands.csv", name),
+                ref,
+                rtol=1e-5,
+                atol=1e-6,
+                err_msg=f"{o}: {name}",
+            )
+
+
+def test_measured_several_columns_need_positions(tmp_path, cosine_lines, capsys):
+    """A file of several roughness columns without positions (header or --lateral) shall be
+    refused, naming both ways; positions that contradict the header shall be refused."""
+    x, r = cosine_lines.x, cosine_lines.r
+    common = ["--distance-unit", "mm", "--displacement-unit", "um", "--out", str(tmp_path / "o")]
+    bare = _write_columns(tmp_path / "n.csv", x, r, "x r1 r2 r3".replace(" ", ";"))
+    assert run(["measured", bare, *common]) == 2
+    err = capsys.readouterr().err
+    assert "3 roughness columns" in err and "--lateral" in err and "y=-8mm" in err
+    head = _write_columns(tmp_path / "h.csv", x, r, "distance_mm;y=-8mm;y=0mm;y=8mm")
+    assert run(["measured", head, "--lateral=-6,0,6", *common]) == 2
+    assert "names [-8, 0, 8] mm" in capsys.readouterr().err
+    assert not (tmp_path / "o").exists()
+
+
+# --- --models auto (issue 14 item 5) ---------------------------------------------------------
+
+
+class Selector:
+    """A model selector that records its calls and picks ``pick(scene)``."""
+
+    def __init__(self, pick):
+        self.pick = pick
+        self.calls = []
+
+    def __call__(self, scene, x, r, *, tolerance_dB):
+        self.calls.append((scene, np.asarray(x).size, np.asarray(r).shape, tolerance_dB))
+        model = self.pick(scene)
+        return types.SimpleNamespace(model=model, reason=f"{model}: planted reason")
+
+
+def test_filter_models_auto_runs_the_selected_model(tmp_path, capsys):
+    """--models auto shall ask the selector with the user's profile and tolerance, print
+    its reason and run the model it picks (alone)."""
+    select = Selector(lambda scene: "mattress")
+    argv = ["filter", "--shape", "random", "--length", "0.3", "--models", "auto"]
+    assert run([*argv, "--tolerance", "0.5", "--out", str(tmp_path)], select_model=select) == 0
+    ((scene, n, shape, tol),) = select.calls
+    assert tol == 0.5 and shape == (n,) and scene.load == 50e3
+    err = capsys.readouterr().err
+    assert "--models auto (tolerance 0.5 dB): mattress: planted reason" in err
+    assert read_table(tmp_path / "filter_effect.csv")[0].keys() == {
+        "wavelength_m",
+        "filter_effect_mattress_dB",
+    }
+
+
+def test_measured_models_auto_takes_the_dearest_pick_of_the_lines(tmp_path, cosine_lines, capsys):
+    """measured --models auto shall ask the selector on every line and run the dearest of
+    its picks (so that every line meets the tolerance), with the default 1 dB."""
+    picks = iter(["window", "mattress", "window"])
+    select = Selector(lambda scene: next(picks))
+    files = _write_lines(tmp_path, cosine_lines.x, cosine_lines.r, "w")
+    argv = ["measured", *files, "--lateral=-8,0,8", "--distance-unit", "mm"]
+    argv += ["--displacement-unit", "um", "--margin", str(cosine_lines.margin), "--models", "auto"]
+    assert run([*argv, "--out", str(tmp_path / "o")], select_model=select) == 0
+    assert [c[3] for c in select.calls] == [1.0, 1.0, 1.0]
+    err = capsys.readouterr().err
+    assert "line y = 0 mm: mattress: planted reason" in err
+    assert "--models auto: mattress (the dearest of the picks" in err
+    assert "mattress_filter_effect_dB" in read_table(tmp_path / "o" / "measured_bands.csv")[0]
+
+
+def test_models_auto_without_a_selector_is_refused(tmp_path, capsys):
+    """Without the application's selector, auto shall be refused naming the way out."""
+    argv = ["filter", "--shape", "cosine", "--models", "auto", "--out", str(tmp_path / "o")]
+    assert run(argv) == 2
+    assert "give --models NAME instead" in capsys.readouterr().err
+    assert not (tmp_path / "o").exists()
+
+
+# --- long work (issue 14 item 6) ---------------------------------------------------------
+
+
+def test_slow_models_show_positions_and_estimate(capsys):
+    """The slow models shall be announced with positions and registry estimate, the fast
+    ones not; a run over ten minutes gets a warning."""
+    cost = models.info("boussinesq").cost
+    n = int(700 / cost)  # 700 s of Boussinesq
+    total = cli._announce_work({"window": (n, 2), "boussinesq": (n, 1)}, keeps=True)
+    err = capsys.readouterr().err
+    assert (
+        f"boussinesq: {n} positions x {cost:g} s (registry cost per position): about 12 min" in err
+    )
+    assert "window" not in err
+    assert total == pytest.approx(n * (cost + 2 * models.info("window").cost))
+    assert "warning: this run is expected to take about 12 min (more than 10 min)" in err
+    assert "writes the models finished by then" in err
+    cli._announce_work({"boussinesq": (1000, 2)}, keeps=False)
+    err = capsys.readouterr().err
+    assert "1000 positions x 2 questions" in err and "warning" not in err
+
+
+def test_filter_announces_a_slow_model(tmp_path, capsys, monkeypatch):
+    """filter shall print the positions and estimate of a slow model before it runs, and
+    warn when the registry cost makes it longer than ten minutes."""
+    entry = models.info("dprs")
+    monkeypatch.setitem(models.MODELS, "dprs", dataclasses.replace(entry, cost=10.0))
+    argv = ["filter", "--shape", "random", "--length", "0.2", "--dx", "4e-4"]
+    argv += ["--models", "window,dprs", "--questions", "load"]
+    assert run([*argv, "--out", str(tmp_path)]) == 0
+    n = len(read_table(tmp_path / "profile_results.csv"))
+    err = capsys.readouterr().err
+    assert f"dprs: {n} positions x 10 s (registry cost per position)" in err
+    assert "warning: this run is expected to take about" in err
+
+
+@pytest.mark.parametrize(
+    ("exc", "status", "why"),
+    [
+        (ConvergenceError("planted: no convergence", reason=-3), 1, "ConvergenceError"),
+        (KeyboardInterrupt(), 130, "interrupted"),
+    ],
+)
+def test_measured_keeps_the_finished_models(
+    tmp_path, cosine_lines, capsys, monkeypatch, exc, status, why
+):
+    """When a model fails (or the user interrupts it), measured shall write the models that
+    finished, name the failed one on stderr and in the CSV header, and exit non-zero (1
+    for a solver failure, 130 for an interruption)."""
+    from filters import mattress
+
+    def fail(*args, **kwargs):
+        raise exc
+
+    monkeypatch.setattr(mattress, "equivalent_roughness", fail)
+    files = _write_lines(tmp_path, cosine_lines.x, cosine_lines.r[:, 1:2], "w")
+    argv = ["measured", *files, "--distance-unit", "mm", "--displacement-unit", "um"]
+    argv += ["--margin", str(cosine_lines.margin), "--models", "window,mattress,remington"]
+    assert run([*argv, "--out", str(tmp_path / "o")]) == status
+    err = capsys.readouterr().err
+    assert f"error: model 'mattress' failed ({why}" in err
+    text = (tmp_path / "o" / "measured_bands.csv").read_text()
+    assert f"# failed: mattress ({why}" in text
+    head = read_table(tmp_path / "o" / "measured_bands.csv")[0]
+    assert "window_filter_effect_dB" in head and "mattress_filter_effect_dB" not in head
+    # an interruption stops the run; a failure lets the next model run
+    assert ("remington_filter_effect_dB" in head) == (status != 130)
+
+
+# --- table (issue 14 item 3) -----------------------------------------------------------------
+
+
+def _sinc2_band_average(a: float, centre: float) -> float:
+    """Band average [dB] of sinc^2(2a kappa) over the wavenumbers of a wavelength band, in
+    closed form: with c = 2a, int sinc^2(c k) dk = (Si(2 pi c k) - sin^2(pi c k)/(pi c k))
+    / (pi c) (differentiate: (2 sin(2u)/(2u) - 2 sin u cos u / u + sin^2 u / u^2) du / dk
+    / (pi c) with u = pi c k; the first two cancel)."""
+    c = 2 * a
+    k0, k1 = 10**-0.05 / centre, 10**0.05 / centre
+
+    def prim(k):
+        u = np.pi * c * k
+        return (special.sici(2 * u)[0] - np.sin(u) ** 2 / u) / (np.pi * c)
+
+    return 10 * math.log10((prim(k1) - prim(k0)) / (k1 - k0))
+
+
+def test_table_window_matches_band_averaged_sinc(tmp_path, capsys):
+    """``table --model window`` for two diameters and two loads shall write one CSV table
+    whose every band with content (here all 35, 2000 mm ... 0.8 mm) is within 0.5 dB of
+    the band-averaged |H|^2 of sinc(2a/lambda) (issue 14, "done when"; measured: at most
+    0.37 dB, in the 0.8 mm band where the model's linear interpolation at 8 samples per
+    wavelength costs that, filters.table notes), and hand the CSV to the plot."""
+    plot = Recorder()
+    argv = ["table", "--model", "window", "--wheel-diameter", "600mm,0.92"]
+    argv += ["--load", "25kN,100000", "--out", str(tmp_path)]
+    assert run(argv, plot_table=plot) == 0
+    path = tmp_path / "contact_filter_table.csv"
+    rows = read_table(path)
+    assert [r["band_nominal_mm"] for r in rows][:2] == ["2000", "1600"] and len(rows) == 35
+    centres = column(path, "wavelength_m")
+    for d_mm, p_kn in ((600, 25), (600, 100), (920, 25), (920, 100)):
+        tag = f"D{d_mm}mm_P{p_kn}kN"
+        a = Scene(wheel_radius=d_mm / 2e3, rail_radius=0.3, load=p_kn * 1e3).semi_length
+        effect = column(path, f"effect_dB_{tag}")
+        assert np.all(np.isfinite(effect)), tag
+        exact = np.array([_sinc2_band_average(a, c) for c in centres])
+        assert exact.min() < -30, "into deep attenuation"
+        assert_allclose(effect, exact, rtol=0, atol=0.5, err_msg=tag)
+        assert_allclose(column(path, f"spread_dB_{tag}"), 0.0, rtol=0, atol=1e-6)
+    ((args, kwargs),) = plot.calls
+    assert args[0].name == "contact_filter_table.png" and args[1].name == path.name
+    assert kwargs == {
+        "title": "window contact filter, cnossos_rail_average_network, 4 realisations"
+    }
+    err = capsys.readouterr().err
+    assert "model window (given)" in err
+    assert "work: 98304 positions x 4 realisations x 4 (diameter, load) pairs; estimated" in err
+    assert "4 realisations; spread between them" in err
+
+
+def test_table_model_auto_asks_the_selector_for_every_pair(tmp_path, capsys):
+    """table --model auto shall ask the selector for every (diameter, load) on a
+    realisation of the spectrum on the table's grid, and compute the table with the
+    dearest pick, saying why."""
+    select = Selector(lambda scene: "mattress" if scene.load > 60e3 else "window")
+    argv = ["table", "--load", "50kN,100kN", "--length", "0.2m", "--realisations", "1"]
+    assert run([*argv, "--tolerance", "2", "--out", str(tmp_path)], select_model=select) == 0
+    assert [c[0].load for c in select.calls] == [50e3, 100e3]
+    assert all(c[3] == 2.0 and c[2] == (c[1],) for c in select.calls)
+    err = capsys.readouterr().err
+    assert "D = 920 mm, P = 100 kN: mattress: planted reason" in err
+    assert "--model auto: mattress (the dearest of the picks" in err
+    assert "one realisation: no spread" in err
+    text = (tmp_path / "contact_filter_table.csv").read_text()
+    assert "# model: mattress" in text
+
+
+def test_table_warns_before_a_long_run(tmp_path, capsys, monkeypatch):
+    """A table whose estimate exceeds ten minutes shall be announced with a warning."""
+    entry = models.info("window")
+    monkeypatch.setitem(models.MODELS, "window", dataclasses.replace(entry, cost=1.0))
+    argv = ["table", "--model", "window", "--length", "0.1m", "--realisations", "1"]
+    assert run([*argv, "--out", str(tmp_path)]) == 0
+    assert "warning: this table is expected to take about 19 min" in capsys.readouterr().err

@@ -73,3 +73,51 @@ def test_run_models_bad_input(kwargs, match):
     """Bad arguments shall raise ValueError naming the parameter."""
     with pytest.raises(ValueError, match=match):
         measured.run_models(SCENE, X, np.zeros(X.size), **kwargs)
+
+
+# --- positions, band limits, finished models (issue 14 items 4, 6) -----------------------
+
+
+def test_model_positions_are_the_run_positions():
+    """model_positions shall give the positions run_models evaluates each model at
+    (Boussinesq every boussinesq_step-th)."""
+    r = 1e-6 * np.cos(2 * np.pi * X / 0.05)
+    counts = measured.model_positions(
+        SCENE, X, models=["window", "boussinesq"], margin=0.025, boussinesq_step=4
+    )
+    res = measured.run_models(SCENE, X, r, models=["window"], margin=0.025)
+    assert counts == {"window": 3800, "boussinesq": 950}
+    assert res.parameters["positions"] == 3800
+
+
+def test_max_wavenumber_leaves_out_the_short_bands():
+    """run_models(max_wavenumber=k) shall keep exactly the bands whose upper wavenumber
+    edge is at most k, with unchanged values."""
+    r = 1e-6 * np.cos(2 * np.pi * X / 0.05) + 1e-7 * np.cos(2 * np.pi * X / 0.003)
+    full = measured.run_models(SCENE, X, r, models=["window"], margin=0.025)
+    cut = measured.run_models(SCENE, X, r, models=["window"], margin=0.025, max_wavenumber=1 / 4e-3)
+    keep = full.wavelength * 10**-0.05 >= 4e-3 * (1 - 1e-9)
+    assert_allclose(cut.wavelength, full.wavelength[keep], rtol=1e-12, atol=0)
+    assert_allclose(cut.input_level, full.input_level[keep], rtol=1e-12, atol=0)
+    assert_allclose(
+        cut.filter_effect["window"], full.filter_effect["window"][keep], rtol=1e-12, atol=0,
+        equal_nan=True,
+    )  # fmt: skip
+
+
+def test_keep_going_records_the_failure_and_runs_the_others(monkeypatch):
+    """With keep_going a failing model shall be recorded in failed (no columns) and the
+    next models run; without, its exception shall propagate."""
+    from filters import ConvergenceError, mattress
+
+    def fail(*args, **kwargs):
+        raise ConvergenceError("planted", reason=-1)
+
+    monkeypatch.setattr(mattress, "equivalent_roughness", fail)
+    r = 1e-6 * np.cos(2 * np.pi * X / 0.05)
+    kw = dict(models=["window", "mattress", "remington"], margin=0.025)
+    res = measured.run_models(SCENE, X, r, keep_going=True, **kw)
+    assert list(res.failed) == ["mattress"] and isinstance(res.failed["mattress"], ConvergenceError)
+    assert list(res.filter_effect) == ["window", "remington"]
+    with pytest.raises(ConvergenceError, match="planted"):
+        measured.run_models(SCENE, X, r, **kw)

@@ -401,3 +401,88 @@ def test_reader_resample_spacing_quotes_and_latin1(tmp_path):
         roughness.read_profile(
             path, distance_unit="mm", displacement_unit="um", resample=True, spacing=0.0
         )
+
+
+# --- refinement and files of several lines (issue 14 item 4) ------------------------------
+
+
+def test_refine_keeps_the_samples_and_the_resolved_content():
+    """refine shall end on the last sample, hold every original sample (to the Kaiser
+    filter's 1e-3 ripple) and reproduce a cosine of 8 samples per wavelength between them
+    to 0.2 % away from the ends, on each line of a 2-D profile."""
+    x = np.arange(500) * 1e-3
+    lam = 8e-3
+    r = np.column_stack([np.cos(2 * np.pi * x / lam), 2 * np.sin(2 * np.pi * x / lam)])
+    for factor in (2, 3):
+        xf, rf = roughness.refine(x, r, factor=factor)
+        assert xf.size == 499 * factor + 1 and xf[-1] == pytest.approx(x[-1], rel=1e-12)
+        assert_allclose(xf[::factor], x, rtol=0, atol=1e-15)
+        assert_allclose(rf[::factor], r, rtol=0, atol=2e-3)
+        exact = np.column_stack([np.cos(2 * np.pi * xf / lam), 2 * np.sin(2 * np.pi * xf / lam)])
+        inner = slice(10 * factor, -10 * factor)
+        for j, amp in enumerate((1.0, 2.0)):
+            assert_allclose(rf[inner, j], exact[inner, j], rtol=0, atol=2e-3 * amp)
+
+
+def test_refine_adds_nothing_beyond_the_samples_nyquist():
+    """A refined random profile shall keep its band levels where the file has 4 samples
+    per wavelength or more (within 0.1 dB) and add no content at wavelengths shorter
+    than 2 samples of the file: those bands lie more than 55 dB below the strongest
+    (measured 63 dB and more: the Kaiser filter's stop band)."""
+    x = np.arange(20001) * 1e-3
+    r = roughness.random_from_spectrum(x, spectrum="wheel_cast_iron_block", seed=2)
+    xf, rf = roughness.refine(x, r, factor=4)
+    c, lv = bands.band_levels(x, r)
+    cf, lvf = bands.band_levels(xf, rf, centres=c)
+    keep = c * 10**-0.05 >= 4e-3
+    assert_allclose(lvf[keep], lv[keep], rtol=0, atol=0.1)
+    short = bands.band_centres(0.5e-3, 1.25e-3)  # every band above the 2 mm Nyquist
+    _, lv_short = bands.band_levels(xf, rf, centres=short)
+    lv_short = lv_short[np.isfinite(lv_short)]
+    assert lv_short.size >= 3 and np.all(lv_short < np.nanmax(lv) - 55), lv_short
+
+
+def test_refine_by_one_is_the_input():
+    """factor 1 shall return the input unchanged."""
+    x = np.arange(10) * 1e-3
+    r = np.arange(10) * 1e-6
+    xf, rf = roughness.refine(x, r, factor=1)
+    assert_allclose(xf, x, rtol=0, atol=0) and np.array_equal(rf, r)
+
+
+def test_read_profile_lines_with_positions_in_the_header(tmp_path):
+    """read_profile_lines shall read one roughness column per line, in the declared units,
+    with the lateral positions from a header that names them (any of the forms, units per
+    name or lateral_unit), and None when the header does not."""
+    body = "".join(f"{i};{i % 2};{-(i % 2)};{2 * (i % 2)}\n" for i in range(6))
+    for head, unit, y in (
+        ("x_mm;y=-8mm;y=0mm;y=0.008m", "mm", [-8e-3, 0.0, 8e-3]),
+        ("x;-8;0;8", "mm", [-8e-3, 0.0, 8e-3]),
+        ("x;y_-0.01;y_0;y_0.01", "m", [-0.01, 0.0, 0.01]),
+        ("x;Y = -7,5 mm;y=0;y=7,5mm", "mm", [-7.5e-3, 0.0, 7.5e-3]),
+    ):
+        p = tmp_path / "lines.csv"
+        p.write_text(head + "\n" + body)
+        x, r, lat = roughness.read_profile_lines(
+            p, distance_unit="mm", displacement_unit="um", lateral_unit=unit
+        )
+        assert_allclose(x, np.arange(6) * 1e-3, rtol=0, atol=1e-15)
+        assert r.shape == (6, 3) and r[1].tolist() == [1e-6, -1e-6, 2e-6]
+        assert_allclose(lat, y, rtol=1e-12, atol=1e-15, err_msg=head)
+    p.write_text("distance;left;centre;right\n" + body)
+    assert roughness.read_profile_lines(p, distance_unit="mm", displacement_unit="um")[2] is None
+
+
+def test_read_profile_lines_refuses_bad_files(tmp_path):
+    """Rows of different lengths, header positions out of order and implausible units
+    shall be refused naming the file."""
+    p = tmp_path / "l.txt"
+    p.write_text("0 1 2\n1 1 2\n2 1\n")
+    with pytest.raises(ValueError, match="data row 3 has 2 columns, the first row 3"):
+        roughness.read_profile_lines(p, distance_unit="mm", displacement_unit="um")
+    p.write_text("x 8 -8\n0 1 2\n1 -1 -2\n2 1 2\n")
+    with pytest.raises(ValueError, match="not strictly increasing"):
+        roughness.read_profile_lines(p, distance_unit="mm", displacement_unit="um")
+    p.write_text("0 1 2e-4\n1 -1 -2e-4\n2 1 2e-4\n")
+    with pytest.raises(ValueError, match="column 2: displacement_unit='um' gives an rms"):
+        roughness.read_profile_lines(p, distance_unit="mm", displacement_unit="um")

@@ -20,7 +20,7 @@ def test_help_lists_every_layers_commands(capsys):
     """--help shall exit 0 and list the commands of every layer."""
     assert cli.main(["--help"]) == 0
     out = capsys.readouterr().out
-    for command in ("filter", "measured", "interaction", "reference", "demo", "report"):
+    for command in ("filter", "measured", "table", "interaction", "reference", "demo", "report"):
         assert f"    {command}" in out, command
 
 
@@ -83,3 +83,75 @@ def test_the_command_line_starts_without_numba():
         [sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, check=True
     )
     assert out.stdout.strip() == "[]", out.stdout
+
+
+def test_table_writes_csv_and_png(tmp_path, capsys):
+    """The table command of the application shall write the CSV and its PNG."""
+    argv = ["table", "--model", "mattress", "--wheel-diameter", "920mm,0.8m", "--load", "75kN"]
+    argv += ["--length", "0.3m", "--realisations", "2", "--out", str(tmp_path)]
+    assert cli.main(argv) == 0
+    assert (tmp_path / "contact_filter_table.csv").stat().st_size > 1000
+    assert (tmp_path / "contact_filter_table.png").stat().st_size > 1000
+    assert "contact_filter_table.csv, contact_filter_table.png" in capsys.readouterr().err
+
+
+def test_table_png_leaves_out_empty_bands(tmp_path):
+    """plot_contact_filter_table shall draw one line per (diameter, load) column, its
+    points only in the bands with content (nan and -inf absent), and error bars of the
+    spread."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from reports import figures
+
+    csv_path = tmp_path / "t.csv"
+    csv_path.write_text(
+        "# a table\n"
+        "band_nominal_mm,wavelength_m,effect_dB_D920mm_P50kN,spread_dB_D920mm_P50kN,"
+        "effect_dB_D800mm_P50kN,spread_dB_D800mm_P50kN\n"
+        "100,0.1,-0.5,0.1,-0.4,nan\n"
+        "80,0.0794,nan,nan,-1.0,nan\n"
+        "63,0.0631,-2.0,0.2,-inf,nan\n"
+    )
+    seen = {}
+    real_save = figures._save
+
+    def keep(fig, path):
+        containers = fig.axes[0].containers  # one ErrorbarContainer per column
+        seen["labels"] = [c.get_label() for c in containers]
+        seen["lines"] = [c.lines[0] for c in containers]
+        seen["bars"] = [c.has_yerr for c in containers]
+        return real_save(fig, path)
+
+    figures._save = keep
+    try:
+        out = figures.plot_contact_filter_table(tmp_path / "t.png", csv_path, title="t")
+    finally:
+        figures._save = real_save
+    assert out.stat().st_size > 1000
+    assert seen["labels"] == ["D = 920 mm, P = 50 kN", "D = 800 mm, P = 50 kN"]
+    first, second = (np.asarray(ln.get_ydata(), dtype=float) for ln in seen["lines"])
+    assert np.isfinite(first).tolist() == [True, False, True]
+    assert np.isfinite(second).tolist() == [True, True, False]
+    assert seen["bars"] == [True, False], "error bars for the column with a spread only"
+    plt.close("all")
+
+
+def test_filter_models_auto_with_the_stored_map(tmp_path, capsys):
+    """filter --models auto shall run validation.select on the user's profile: a long
+    gentle cosine (the case of select's own example) picks the window, printing the
+    recommendation's reason."""
+    x_mm = np.arange(20000) * 0.05
+    f = tmp_path / "gentle.txt"
+    f.write_text("\n".join(f"{a:.3f} {2 * np.cos(2 * np.pi * a / 40.0):.6f}" for a in x_mm))
+    argv = ["filter", "--profile", str(f), "--distance-unit", "mm", "--displacement-unit", "um"]
+    argv += ["--approach", "40e-6", "--models", "auto", "--tolerance", "1"]
+    assert cli.main([*argv, "--out", str(tmp_path / "o")]) == 0
+    err = capsys.readouterr().err
+    assert "--models auto (tolerance 1 dB): window: its largest mapped band error" in err
+    head = (tmp_path / "o" / "filter_effect.csv").read_text().splitlines()
+    assert [ln for ln in head if not ln.startswith("#")][
+        0
+    ] == "wavelength_m,filter_effect_window_dB"
