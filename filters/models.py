@@ -241,7 +241,7 @@ def names(
     Examples
     --------
     >>> names(lines="one")
-    ('window', 'mattress', 'remington')
+    ('window', 'mattress', 'remington', 'elastic_line')
     >>> names(time_domain=True)
     ('window', 'mattress')
     """

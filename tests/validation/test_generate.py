@@ -209,7 +209,10 @@ SCRIPT = textwrap.dedent(
     path = cases.generate({case!r}, {model!r}, {level!r}, directory=Path(sys.argv[1]),
                           comm=MPI.COMM_WORLD, ranks_per_point=int(sys.argv[2]),
                           progress=False)
-    print(MPI.COMM_WORLD.rank, path)
+    # one print on rank 0: output of two processes may interleave on one pipe
+    ranks = MPI.COMM_WORLD.gather((MPI.COMM_WORLD.rank, str(path)), root=0)
+    if MPI.COMM_WORLD.rank == 0:
+        print(" ".join(f"{{r}} {{p}}" for r, p in ranks))
     """
 ).format(case=CASE, model=MODEL, level=LEVEL)
 
