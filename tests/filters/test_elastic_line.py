@@ -1,11 +1,13 @@
 """Tests of the elastic line model (filters/elastic_line.py, issue 17).
 
 Analytic limits (Hertz, the rectangular window's sinc at small amplitude, uniform lift,
-shift invariance, loss of contact), the influence coefficients against an independent
-quadrature, and the issue's accuracy targets against the stored finite-element and
-Boussinesq references (validation/reference). The figures measured at the default
-options (N = 8 strips per semi-length) are in each docstring; every tolerance is the
-issue's target or the physics' own bound, never the measured value widened to pass.
+shift invariance, loss of contact, bridging of a sharp trough), the influence
+coefficients against an independent quadrature, and the per-step force of the
+time-domain interaction. The issue's accuracy targets against the stored
+finite-element and Boussinesq references are tested in validation/test_elastic_line.py
+(tests/ reads no stored reference data). The figures measured at the default options
+(N = 8 strips per semi-length) are in each docstring; every tolerance is the issue's
+target or the physics' own bound, never the measured value widened to pass.
 """
 
 from __future__ import annotations
@@ -17,13 +19,18 @@ import pytest
 from numba import njit
 
 from filters import _elastic_line_kernels as kernels
-from filters import analysis, bands, elastic_line, models, roughness
+from filters import analysis, elastic_line, models, roughness
 from filters.errors import ContactEdgeError, ResolutionError
 from filters.hertz import hertz_circular, hertz_elliptical
 from filters.scene import Scene
-from validation import cases, compare
 
 S40 = Scene(wheel_radius=0.46, approach=40e-6)
+#: The smooth-rail scenes of the Hertz checks (circular at 40 um and 50 kN, elliptical).
+HERTZ_SCENES = {
+    "circular_40um": Scene(wheel_radius=0.46, rail_radius=0.46, approach=40e-6),
+    "circular_50kN": Scene(wheel_radius=0.46, rail_radius=0.46, load=50e3),
+    "elliptical_50kN": Scene(wheel_radius=0.46, rail_radius=0.3, load=50e3),
+}
 
 
 def _grid(scene: Scene, half: float = 8.0, per_a: int = 40):
@@ -150,7 +157,7 @@ def test_hertz_load_and_approach_on_a_smooth_rail(key):
     and the approach at the Hertz load within 1e-3 at N = 8 (measured: load +5.7e-4 and
     approach -3.8e-4 circular, +6.2e-4 / -4.1e-4 elliptical R_t = 0.3 m; the error is
     about 0.04 / N^2)."""
-    s = cases.HERTZ_SCENES[key]
+    s = HERTZ_SCENES[key]
     x, r = _grid(s, half=8.0 * max(1.0, s.semi_width / s.semi_length))
     f = elastic_line.blocked_force(s, x, r, positions=[0.0])[0]
     q = elastic_line.equivalent_roughness(s, x, r, positions=[0.0])[0]
@@ -279,15 +286,14 @@ def bench_roughness(x: np.ndarray) -> np.ndarray:
 def test_loss_of_contact_splits_the_patch():
     """On a cosine trough deeper than the approach (wavelength 3a, amplitude 50 um,
     delta0 = 40 um: seed Fig. 5) the wheel shall bear on the two neighbouring crests:
-    two patches, no load at the trough, and a force within 2 % of the FE reference."""
+    two patches, no load at the trough (the force against the FE is checked in
+    validation/test_elastic_line.py)."""
     lam, amp = 3 * S40.semi_length, 50e-6
     x, r = analysis.cosine_profile(S40, wavelength=lam, amplitude=amp)
     ll = elastic_line.line_load(S40, x, r, position=lam / 2, mode="approach")
     loaded = ll.line_load > 0
     assert not loaded[np.argmin(np.abs(ll.x - lam / 2))]
     assert np.any(loaded & (ll.x < lam / 2)) and np.any(loaded & (ll.x > lam / 2))
-    ref, _ = cases.load("fig5_load_amplitude", "fem", "fine")
-    assert ll.force / ref["F_trough_N"][-1] - 1 == pytest.approx(0.0, abs=0.02)
 
 
 def test_contact_spread_beyond_the_profile_is_an_error():
@@ -300,109 +306,18 @@ def test_contact_spread_beyond_the_profile_is_an_error():
         elastic_line.blocked_force(s, x, np.full(x.size, 1e-3), positions=[0.0])
 
 
-# --------------------------------------------------------------------------- references
-def _model_rows(case: str) -> dict:
-    c = cases.CASES[case]
-    rows = [c.compute("elastic_line", {}, key) for key in c.keys]
-    cols = {}
-    for row in rows:
-        for name in c.columns:
-            val = row[name]
-            cols.setdefault(name, []).extend(val if isinstance(val, list) else [val])
-    return {k: np.asarray(v, dtype=float) for k, v in cols.items()}
-
-
-def _fig6_levels(cols, centres=None):
-    f = cols["f_nd"]
-    if centres is None:
-        c = bands.band_centres(0.1, 5.0)
-        lo, hi = bands.band_edges(c)
-        centres = c[(lo >= f.min() * (1 - 1e-9)) & (hi <= f.max() * (1 + 1e-9))]
-    return bands.smooth_filter(f, cols["H"], centres=centres)
-
-
-@pytest.fixture(scope="module")
-def fig6_model():
-    return {tag: _model_rows(f"fig6_cr{tag}") for tag in ("10", "1", "0p3")}
-
-
-@pytest.mark.parametrize("tag", ["10", "1", "0p3"])
-def test_fig6_bands_within_1_dB_of_the_references(fig6_model, tag):
-    """In every one-third-octave band of seed Fig. 6 (curvature ratio 10, 1, 0.3; bands
-    0.1 to 5) the model's filter effect shall be within 1 dB (issue 17) of the FE
-    reference where it holds the band (and is converged), else of the Boussinesq one.
-    Measured max |error|: 0.10 / 0.004 / 0.003 dB against the FE (mattress 0.15 / 0.39 /
-    3.77), 0.53 / 0.21 / 0.10 dB against Boussinesq in the bands above the FE's (the
-    5.0 band at CR 10 the largest)."""
-    case = f"fig6_cr{tag}"
-    mine = fig6_model[tag]
-    fem, _ = cases.load(case, "fem", "fine")
-    bous, _ = cases.load(case, "boussinesq", "fine")
-    c_all = _fig6_levels(mine)[0]
-    c_fem = np.intersect1d(c_all, _fig6_levels(fem)[0])
-    c_fem = c_fem[~compare.unconverged_fem_bands(case, c_fem)]
-    c_bous = np.setdiff1d(c_all, c_fem)
-    for ref, cen in ((fem, c_fem), (bous, c_bous)):
-        _, lm = _fig6_levels(mine, cen)
-        _, lr = _fig6_levels(ref, cen)
-        err = lm - lr
-        assert np.max(np.abs(err)) < 1.0, dict(zip(np.round(cen, 2), np.round(err, 2), strict=True))
-    assert c_fem.size + c_bous.size == c_all.size == 18
-
-
-@pytest.fixture(scope="module")
-def dipped_model():
-    return {ld: _model_rows(f"dipped_{ld}kN") for ld in (25, 50, 100)}
-
-
-@pytest.mark.parametrize("load_kn", [25, 50, 100])
-def test_dipped_joint_bands_and_q_against_the_references(dipped_model, load_kn):
-    """Dipped joint (seed Fig. 8): band levels of q minus r within 1 dB of the Boussinesq
-    reference (the one covering the whole profile) in every band 0.1-4 of f_ND, and q
-    within 3 um of the FE at its 25 positions across the cusp (issue 17). Measured: max
-    band error 0.042 / 0.010 / 0.037 dB (mattress 8.3 / 8.7 / 9.8), max |q - q_FE|
-    0.010 / 0.026 / 0.032 um (mattress 16.2 / 16.1 / 16.0 um)."""
-    case = f"dipped_{load_kn}kN"
-    mine = dipped_model[load_kn]
-    scene = Scene(wheel_radius=0.46, load=load_kn * 1e3)
-    bous, _ = cases.load(case, "boussinesq", "fine")
-    np.testing.assert_allclose(mine["x_c_m"], bous["x_c_m"], rtol=0, atol=1e-12)
-    kw = dict(axis="f_nd", semi_length=scene.semi_length, centres=bands.band_centres(0.1, 4.0))
-    _, lm = bands.filter_effect(mine["x_c_m"], mine["r_m"], mine["q_m"], **kw)
-    _, lr = bands.filter_effect(bous["x_c_m"], bous["r_m"], bous["q_m"], **kw)
-    assert np.max(np.abs(lm - lr)) < 1.0, np.round(lm - lr, 2)
-    fem, _ = cases.load(case, "fem", "fine")
-    idx = np.searchsorted(mine["x_c_m"], fem["x_c_m"] - 1e-12)
-    np.testing.assert_allclose(mine["x_c_m"][idx], fem["x_c_m"], rtol=0, atol=1e-12)
-    assert np.max(np.abs(mine["q_m"][idx] - fem["q_m"])) < 3e-6
-
-
-def test_fig5_forces_within_2_percent_of_the_fe():
-    """Seed Fig. 5 (cosine of wavelength 3a, delta0 = 40 um, amplitudes 0 to 50 um): the
-    blocked force on crest and trough within 2 % of the FE reference at every amplitude
-    (issue 17). Measured max |error| 0.11 % (mattress 62 %)."""
-    mine = _model_rows("fig5_load_amplitude")
-    ref, _ = cases.load("fig5_load_amplitude", "fem", "fine")
-    np.testing.assert_allclose(mine["amplitude_m"], ref["amplitude_m"], rtol=1e-12)
-    for col in ("F_crest_N", "F_trough_N"):
-        err = mine[col] / ref[col] - 1
-        assert np.max(np.abs(err)) < 0.02, (col, err)
-
-
+# --------------------------------------------------------------------------- regimes
 def test_curvature_ratio_0p3_bridges_the_trough():
-    """At curvature ratio 0.3 the trough is sharper than the wheel: at f_ND = 0.1 the
-    wheel bridges it on two patches and H is well below the window's (the FE gives
-    -5.1 dB in the 0.1 band); the model's H at f_ND = 0.1 shall be within 0.1 dB of the
-    FE's at the same f_ND (measured 0.003 dB; the window is 5 dB off)."""
-    fem, _ = cases.load("fig6_cr0p3", "fem", "fine")
-    i = int(np.argmin(np.abs(np.log(fem["f_nd"] / 0.1))))
-    f, h_fem = float(fem["f_nd"][i]), float(fem["H"][i])
+    """At curvature ratio 0.3 and f_ND = 0.1 the trough is sharper than the wheel: the
+    wheel shall bridge it (no load at the trough centre) and H shall lie well below the
+    window's sinc (0 dB): below -4 dB (the references give -5.1 dB in the 0.1 band; the
+    comparison with them is in validation/test_elastic_line.py; measured -5.10 dB)."""
+    f = 0.1
     lam = 2 * S40.semi_length / f
     amp = roughness.amplitude_for_curvature_ratio(
         wavelength=lam, curvature_ratio=0.3, wheel_radius=0.46
     )
     h = _h(S40, f, amp)
-    assert abs(20 * math.log10(h / h_fem)) < 0.1
     assert 20 * math.log10(h) < -4.0
     ll = elastic_line.line_load(
         S40, *analysis.cosine_profile(S40, wavelength=lam, amplitude=amp), position=lam / 2
@@ -435,20 +350,3 @@ def test_time_domain_force_matches_the_blocked_force():
 
     got2 = loop(tdc2.r, tdc2.dx, pos - x[0], s.approach, tdc2.kernel_arguments())
     np.testing.assert_allclose(got2, ref, rtol=1e-7)
-
-
-def test_benchmark_runs_and_reports_its_figures():
-    """The benchmark (validation/benchmarks/bench_elastic_line.py) shall time both models
-    on the same dipped-joint positions, agree with Boussinesq there within 0.1 um, and
-    report the ratio and the per-evaluation cost of the time-domain kernel."""
-    from validation.benchmarks import bench_elastic_line
-
-    out = bench_elastic_line.run(
-        loads=(50e3,), n_positions=4, time_domain_steps=50, time_domain_cases=("corrugated",)
-    )
-    row = out["dipped"][0]
-    assert row["max_q_difference_m"] < 1e-7
-    for key in ("boussinesq_s_per_position", "elastic_line_s_per_position", "ratio"):
-        assert np.isfinite(row[key]) and row[key] > 0, key
-    for td in out["time_domain"]:
-        assert np.isfinite(td["s_per_evaluation"]) and td["s_per_evaluation"] > 0

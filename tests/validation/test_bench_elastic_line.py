@@ -1,0 +1,22 @@
+"""The elastic line benchmark (validation/benchmarks/bench_elastic_line.py) on a small run."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from validation.benchmarks import bench_elastic_line
+
+
+def test_benchmark_runs_and_reports_its_figures():
+    """The benchmark shall time both models on the same dipped-joint positions, agree with
+    Boussinesq there within 0.1 um, and report the ratio and the per-evaluation cost of
+    the time-domain kernel."""
+    out = bench_elastic_line.run(
+        loads=(50e3,), n_positions=4, time_domain_steps=50, time_domain_cases=("corrugated",)
+    )
+    row = out["dipped"][0]
+    assert row["max_q_difference_m"] < 1e-7
+    for key in ("boussinesq_s_per_position", "elastic_line_s_per_position", "ratio"):
+        assert np.isfinite(row[key]) and row[key] > 0, key
+    for td in out["time_domain"]:
+        assert np.isfinite(td["s_per_evaluation"]) and td["s_per_evaluation"] > 0
