@@ -31,11 +31,37 @@ def surface_function(x: np.ndarray | None, r: np.ndarray | None, lateral: np.nda
     return surface
 
 
+#: Zero-padding factor of the spectrum of :func:`shortest_wavelength`.
+PAD = 8
+#: Reach of a Hann window's leakage above the 1e-2 level, in bins of the record: its
+#: main lobe ends 2 bins from a tone, its first side lobe (-31.5 dB) peaks at 2.5 and the
+#: second (-41 dB, below 1e-2) at 3.5.
+LEAKAGE_BINS = 3.5
+#: Fall from a peak to the level crossing above it, at most, for the crossing to count
+#: as the peak's leakage: a Hann window's main lobe falls to 0.21 of its tone 1.5 bins
+#: off and its side lobes lie below 0.03, while a smooth 1/k^2 spectrum falls by less
+#: than 0.42 over 3.5 bins from the tenth bin on.
+LEAKAGE_FALL = 0.25
+
+
 def shortest_wavelength(x: np.ndarray | None, r: np.ndarray | None, *, level: float = 1e-2):
     """Shortest wavelength [m] whose Fourier amplitude is >= ``level`` x the largest.
 
-    The profile (line nearest y = 0 for 2-D input) is detrended and Hann-windowed
-    before the FFT; inf for a smooth (all-zero) profile.
+    The profile (line nearest y = 0 for 2-D input) is detrended, Hann-windowed and
+    zero-padded (x :data:`PAD`) before the FFT. The highest frequency whose amplitude
+    reaches ``level`` of the largest is the answer, unless it lies within the window's
+    leakage (:data:`LEAKAGE_BINS` bins of the record) above a spectral peak that reaches
+    the level by :data:`LEAKAGE_FALL` of itself or more: then it is that
+    peak's leakage and the peak's frequency is the answer (a cosine of wavelength lambda
+    over 8 periods would otherwise read 25 % short). A broad spectrum, nearly level over
+    the leakage's reach, keeps the highest frequency. inf for a smooth (all-zero) profile.
+
+    Examples
+    --------
+    >>> x = np.linspace(-0.04, 0.04, 2001)
+    >>> lam = 8.26e-3
+    >>> round(shortest_wavelength(x, 1e-6 * np.cos(2 * np.pi * x / lam)) / lam, 2)
+    1.0
     """
     if x is None:
         return math.inf
@@ -48,13 +74,20 @@ def shortest_wavelength(x: np.ndarray | None, r: np.ndarray | None, *, level: fl
     rr = rr - np.polyval(np.polyfit(t, rr, 1), t)
     if not np.max(np.abs(rr)) > 1e-9 * scale:  # constant or linear: nothing to resolve
         return math.inf
-    spec = np.abs(np.fft.rfft(rr * np.hanning(n)))
+    spec = np.abs(np.fft.rfft(rr * np.hanning(n), n=PAD * n))
     spec[0] = 0.0
     if spec.max() <= 0:
         return math.inf
-    k = np.flatnonzero(spec >= level * spec.max())
+    above = spec >= level * spec.max()
+    k = int(np.flatnonzero(above).max())
+    peaks = np.flatnonzero((spec[1:-1] >= spec[:-2]) & (spec[1:-1] >= spec[2:])) + 1
+    peaks = peaks[(peaks <= k) & (peaks >= k - LEAKAGE_BINS * PAD)]
+    if peaks.size:
+        p = int(peaks[np.argmax(spec[peaks])])
+        if spec[k] <= LEAKAGE_FALL * spec[p]:  # the crossing is that peak's leakage
+            k = p
     dx = (x[-1] - x[0]) / (n - 1)
-    return float(n * dx / k.max())
+    return float(PAD * n * dx / k)
 
 
 def is_even_about(x, r, centre: float, half_window: float, lateral=None) -> bool:

@@ -108,6 +108,8 @@ def model_for(
         shortest_wavelength=shortest_wavelength(x, r),
         growth=opts.mesh_growth,
         element_size=opts.element_size,
+        per_wavelength=opts.per_wavelength,
+        wave_depth=opts.wave_depth,
     )
     solver = {k: getattr(opts, k) for k in MODEL_OPTIONS}
     return ContactModel(scene, layout, surface, comm=comm, **solver)

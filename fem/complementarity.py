@@ -85,7 +85,7 @@ def _on_set(c: np.ndarray, g0: np.ndarray, act: np.ndarray, total: float | None)
     idx = np.flatnonzero(act)
     if idx.size == 0:
         return lam, 0.0, 0.0
-    fac = linalg.cho_factor(c[np.ix_(idx, idx)], check_finite=False)
+    fac = linalg.cho_factor(c[np.ix_(idx, idx)], overwrite_a=True, check_finite=False)
     sol = linalg.cho_solve(fac, np.column_stack([np.ones(idx.size), g0[idx]]), check_finite=False)
     a, b = sol[:, 0], sol[:, 1]  # C_AA^{-1} 1, C_AA^{-1} g0_A
     stiffness = float(a.sum())

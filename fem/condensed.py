@@ -48,7 +48,7 @@ from filters.errors import ContactEdgeError, ConvergenceError
 
 from .complementarity import FaceSolution, solve_face
 
-__all__ = ["FactorStats", "CondensedContact", "STRATEGIES"]
+__all__ = ["FactorStats", "CondensedContact", "STRATEGIES", "spd_inverse"]
 
 #: How the compliance of the zone is formed: MUMPS Schur complement (serial only),
 #: multi-right-hand-side solves, or "auto" (Schur in serial, columns under MPI).
@@ -111,6 +111,66 @@ def _petsc_lib():
     lib.MatDenseGetArrayRead.argtypes = [vp, ctypes.POINTER(ctypes.POINTER(ctypes.c_double))]
     lib.MatDenseRestoreArrayRead.argtypes = [vp, ctypes.POINTER(ctypes.POINTER(ctypes.c_double))]
     return lib
+
+
+#: Columns per block of the in-place triangle copies of :func:`spd_inverse`.
+_TRIANGLE_BLOCK = 512
+
+
+def _symmetrise_lower(a: np.ndarray) -> None:
+    """Set the lower triangle of ``a`` to that of ``(a + a^T) / 2``, in place, by column
+    blocks (no n x n temporary)."""
+    n = a.shape[0]
+    for j0 in range(0, n, _TRIANGLE_BLOCK):
+        j1 = min(j0 + _TRIANGLE_BLOCK, n)
+        a[j0:, j0:j1] = 0.5 * (a[j0:, j0:j1] + a[j0:j1, j0:].T)
+
+
+def _mirror_lower(a: np.ndarray) -> None:
+    """Copy the lower triangle of ``a`` onto its upper one, in place, by column blocks."""
+    n = a.shape[0]
+    for j0 in range(0, n, _TRIANGLE_BLOCK):
+        j1 = min(j0 + _TRIANGLE_BLOCK, n)
+        a[j0:j1, j1:] = a[j1:, j0:j1].T
+        blk = a[j0:j1, j0:j1]
+        a[j0:j1, j0:j1] = np.tril(blk) + np.tril(blk, -1).T
+
+
+def spd_inverse(stiff: np.ndarray) -> np.ndarray:
+    """The inverse of the symmetric part of ``stiff`` (n x n, positive definite), computed
+    in place in ``stiff`` (Fortran order) by LAPACK potrf + potri: n^3 flops, against
+    7n^3/3 for a Cholesky solve with the identity, and no n x n temporaries.
+
+    Raises
+    ------
+    ConvergenceError
+        When the matrix is not positive definite (LAPACK info > 0).
+
+    Examples
+    --------
+    >>> a = np.asfortranarray([[4.0, 2.0], [2.0, 3.0]])
+    >>> spd_inverse(a).round(6).tolist()
+    [[0.375, -0.25], [-0.25, 0.5]]
+    """
+    if not (stiff.ndim == 2 and stiff.shape[0] == stiff.shape[1] and stiff.flags.f_contiguous):
+        raise ValueError("stiff must be a square Fortran-ordered array")
+    _symmetrise_lower(stiff)
+    for name in ("potrf", "potri"):
+        (fn,) = linalg.lapack.get_lapack_funcs((name,), (stiff,))
+        out, info = (
+            fn(stiff, lower=1, overwrite_a=1)
+            if name == "potrf"
+            else fn(stiff, lower=1, overwrite_c=1)
+        )
+        if info != 0:
+            raise ConvergenceError(
+                "the condensed stiffness of the contact face is not positive definite",
+                reason=f"LAPACK {name} info = {info}",
+            )
+        if out is not stiff and not np.shares_memory(out, stiff):
+            stiff[...] = out
+    _mirror_lower(stiff)
+    return stiff
 
 
 def _check(code: int, what: str) -> None:
@@ -240,14 +300,12 @@ class CondensedContact:
         ptr = ctypes.POINTER(ctypes.c_double)()
         _check(lib.MatDenseGetArrayRead(S, ctypes.byref(ptr)), "MatDenseGetArrayRead")
         n = self.n_zone
-        stiff = np.ctypeslib.as_array(ptr, shape=(n, n)).T.copy()  # column-major storage
+        # column-major storage: the transpose of the C-order view is S, Fortran-ordered
+        stiff = np.array(np.ctypeslib.as_array(ptr, shape=(n, n)).T, order="F")
         lib.MatDenseRestoreArrayRead(S, ctypes.byref(ptr))
         lib.MatFactorRestoreSchurComplement(F.handle, ctypes.byref(S), status.value)
-        stiff = 0.5 * (stiff + stiff.T)
         with threadpool_limits(limits=1, user_api="blas"):  # see fem.complementarity
-            fac = linalg.cho_factor(stiff, check_finite=False)  # raises if not SPD
-            c = linalg.cho_solve(fac, np.eye(n), check_finite=False)
-        return 0.5 * (c + c.T)
+            return spd_inverse(stiff)
 
     def _compliance_from_columns(self) -> np.ndarray:
         A = self.model._A_lin

@@ -15,9 +15,17 @@ from typing import Any
 
 from filters import _validate as v
 from filters.errors import ResolutionError
-from meshes.block import check_block_size
+from meshes.block import MIN_ELEMENTS_PER_WAVELENGTH, check_block_size
 
-__all__ = ["Options", "METHODS", "SYMMETRIES", "GEOMETRIES", "FAR_FIELDS", "MIN_RESOLUTION"]
+__all__ = [
+    "Options",
+    "METHODS",
+    "SYMMETRIES",
+    "GEOMETRIES",
+    "FAR_FIELDS",
+    "MIN_RESOLUTION",
+    "MIN_PER_WAVELENGTH",
+]
 
 #: Contact methods: the condensed face problem on one factorisation (:mod:`fem.condensed`),
 #: the SNES variational inequality (reduced-space active set), penalty + Newton.
@@ -31,6 +39,8 @@ FAR_FIELDS = ("boussinesq", "fixed")
 #: Fewest elements per ``min(a, b, lambda_min / 2)`` (a P2 mesh needs >= 2 per a and >= 4
 #: per shortest wavelength, :func:`meshes.block.block_layout`).
 MIN_RESOLUTION = 2.0
+#: Fewest elements per shortest wavelength (:data:`meshes.block.MIN_ELEMENTS_PER_WAVELENGTH`).
+MIN_PER_WAVELENGTH = MIN_ELEMENTS_PER_WAVELENGTH
 
 
 def _choice(name: str, value, allowed: tuple[str, ...]) -> str:
@@ -51,8 +61,15 @@ class Options:
         variational inequality (``vinewtonrsls``, refactorising at every Newton step), or
         penalty + Newton (:mod:`fem.contact`).
     resolution : float
-        Elements per ``min(a, b, lambda_min / 2)`` on the contact face, >= 2 (the one
-        mesh knob; :func:`meshes.block.block_layout`).
+        Elements per ``min(a, b)`` on the contact face, >= 2 (and per half shortest
+        wavelength unless ``per_wavelength`` is given; :func:`meshes.block.block_layout`).
+    per_wavelength : float or None
+        Elements per shortest wavelength on the contact face, >= 4
+        (:class:`filters.errors.ResolutionError` below); None: ``2 resolution``.
+    wave_depth : float or None
+        Depth of the layer at the wavelength's element size, in shortest wavelengths,
+        > 0; below it the refined zone has the contact's size ``min(a, b) / resolution``
+        (:mod:`meshes.block`); None: the whole refined zone at the wavelength's size.
     block_size : float
         Block extent beyond the refined zone, in contact semi-lengths a, >= 4.
     symmetry : {"auto", "quarter", "half", "full"}
@@ -115,6 +132,8 @@ class Options:
 
     method: str = "condensed"
     resolution: float = 6.0
+    per_wavelength: float | None = None
+    wave_depth: float | None = None
     block_size: float = 20.0
     symmetry: str = "auto"
     geometry: str = "flat"
@@ -155,6 +174,15 @@ class Options:
             raise ValueError(f"degree must be 1 or 2, got {checked['degree']!r}")
         if self.growth is not None:
             checked["growth"] = v.in_range("growth", self.growth, 0.0, 1.0)
+        if self.per_wavelength is not None:
+            checked["per_wavelength"] = v.positive("per_wavelength", self.per_wavelength)
+            if checked["per_wavelength"] < MIN_PER_WAVELENGTH:
+                raise ResolutionError(
+                    f"per_wavelength must be >= {MIN_PER_WAVELENGTH:g} elements per shortest "
+                    f"wavelength, got {checked['per_wavelength']!r}: raise per_wavelength"
+                )
+        if self.wave_depth is not None:
+            checked["wave_depth"] = v.positive("wave_depth", self.wave_depth)
         if self.element_size is not None:
             checked["element_size"] = v.positive("element_size", self.element_size)
         if self.petsc_options is not None and not isinstance(self.petsc_options, Mapping):

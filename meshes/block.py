@@ -20,10 +20,17 @@ Symmetry (README, Definitions: "Model no more than a scene needs"):
     no symmetry (roughness that differs between lateral lines).
 
 Sizes come from the scene: the Hertz semi-axes ``a`` (x) and ``b`` (y) and the
-shortest wavelength present ``lambda_min``; ONE resolution knob sets the element size
-on the contact face, ``h_c = min(a, b, lambda_min / 2) / resolution``. Away from the
-refined zone the size grows linearly with the distance ``d`` from it,
-``h = min(h_c + growth * d, h_max)``.
+shortest wavelength present ``lambda_min``. The element size on the contact face is
+``h_c = min(min(a, b) / resolution, lambda_min / per_wavelength)`` (``per_wavelength``
+defaults to ``2 resolution``: ``h_c = min(a, b, lambda_min / 2) / resolution``). The
+refined zone holds two layers: the wavelength's size ``h_c`` down to ``wave_depth``
+wavelengths below the face (the field of a surface wave of wavelength lambda decays as
+``exp(-2 pi z / lambda)``: 4 % at lambda / 2), and the contact's size
+``h_z = min(a, b) / resolution`` down to ``zone_depth``; away from each layer the size
+grows linearly with the distance ``d`` from it, so
+``h = min(h_c + growth d_wave, h_z + growth d_zone, h_max)``. With the default
+``wave_depth`` (None: the whole zone depth) or ``lambda_min / per_wavelength >= h_z``
+the two layers coincide.
 
 References
 ----------
@@ -83,7 +90,11 @@ class BlockLayout:
     zone_depth : float
         Depth of the refined zone below the top face [m].
     h_contact : float
-        Element size in the refined zone [m].
+        Element size on the contact face and down to ``wave_depth`` [m].
+    h_zone : float
+        Element size of the refined zone below ``wave_depth`` [m] (>= h_contact).
+    wave_depth : float
+        Depth of the layer at ``h_contact`` [m] (<= zone_depth).
     h_max : float
         Largest element size [m].
     growth : float
@@ -97,7 +108,9 @@ class BlockLayout:
     shortest_wavelength : float
         Shortest roughness wavelength the mesh must resolve [m] (inf: smooth).
     resolution : float
-        The knob: elements per ``min(a, b, lambda_min/2)``.
+        Elements per ``min(a, b)`` (module docstring).
+    per_wavelength : float
+        Elements per shortest wavelength on the contact face.
     """
 
     x_min: float
@@ -117,14 +130,21 @@ class BlockLayout:
     semi_width: float
     shortest_wavelength: float
     resolution: float
+    h_zone: float
+    wave_depth: float
+    per_wavelength: float
 
     def size(self, x, y, z):
-        """Target element size [m] at points (x, y, z) [m] (arrays broadcast)."""
+        """Target element size [m] at points (x, y, z) [m] (arrays broadcast):
+        ``min(h_c + growth d_wave, h_z + growth d_zone, h_max)`` (module docstring)."""
         dx = np.maximum(np.maximum(self.zone_x[0] - x, x - self.zone_x[1]), 0.0)
         dy = np.maximum(np.maximum(self.zone_y[0] - y, y - self.zone_y[1]), 0.0)
+        lateral = dx * dx + dy * dy
+        dw = np.maximum(-z - self.wave_depth, 0.0)
         dz = np.maximum(-z - self.zone_depth, 0.0)
-        d = np.sqrt(dx * dx + dy * dy + dz * dz)
-        return np.minimum(self.h_contact + self.growth * d, self.h_max)
+        hw = self.h_contact + self.growth * np.sqrt(lateral + dw * dw)
+        hz = self.h_zone + self.growth * np.sqrt(lateral + dz * dz)
+        return np.minimum(np.minimum(hw, hz), self.h_max)
 
 
 @dataclass(frozen=True)
@@ -213,6 +233,8 @@ def block_layout(
     growth: float = 0.4,
     element_size: float | None = None,
     zone_depth_factor: float = 0.5,
+    per_wavelength: float | None = None,
+    wave_depth: float | None = None,
 ) -> BlockLayout:
     """Dimensions and element sizes of the block for a scene.
 
@@ -221,7 +243,8 @@ def block_layout(
     scene : Scene
         Wheel/rail scene; gives the Hertz semi-axes a, b [m].
     resolution : float
-        The one resolution knob: elements per ``min(a, b, lambda_min/2)``, >= 2.
+        Elements per ``min(a, b)`` [-], >= 2 (and, unless ``per_wavelength`` is given,
+        per half shortest wavelength).
     block_size : float
         Block half-extent (and depth) beyond the refined zone, in units of a, >= 4.
     symmetry : {"quarter", "half", "full"}
@@ -241,6 +264,12 @@ def block_layout(
         Explicit element size in the refined zone [m], overriding ``resolution``.
     zone_depth_factor : float
         Depth of the refined zone below the top face, in units of max(a, b), >= 0.
+    per_wavelength : float or None
+        Elements per shortest wavelength on the contact face [-], >= 4; None:
+        ``2 resolution``.
+    wave_depth : float or None
+        Depth of the layer at the wavelength's element size, in shortest wavelengths
+        [-], > 0 (module docstring); None: the whole refined zone.
 
     Returns
     -------
@@ -250,7 +279,7 @@ def block_layout(
     ------
     ResolutionError
         When the element size gives fewer than 2 elements per semi-length or fewer
-        than 4 per shortest wavelength.
+        than 4 per shortest wavelength, or ``per_wavelength`` is below 4.
     ContactEdgeError
         When the block is shorter than 4 semi-lengths or extends less than 2.5 refined
         zone lengths beyond the refined zone.
@@ -261,6 +290,14 @@ def block_layout(
     >>> lay = block_layout(Scene(approach=40e-6), resolution=8)
     >>> round(lay.h_contact / lay.semi_length, 4), lay.symmetry
     (0.125, 'quarter')
+
+    A wavelength of a/2 at 12 elements per wavelength, refined to half a wavelength deep:
+
+    >>> s = Scene(approach=40e-6)
+    >>> lay = block_layout(s, resolution=6, shortest_wavelength=s.semi_length / 2,
+    ...                    per_wavelength=12, wave_depth=0.5)
+    >>> [round(v / s.semi_length, 4) for v in (lay.h_contact, lay.h_zone, lay.wave_depth)]
+    [0.0417, 0.1667, 0.25]
     """
     if not isinstance(scene, Scene):
         raise TypeError(f"scene must be a filters.Scene, got {type(scene).__name__}")
@@ -276,8 +313,21 @@ def block_layout(
     if not (math.isfinite(x0) and math.isfinite(x1) and x1 >= x0):
         raise ValueError(f"x_range must be finite and ascending [m], got {x_range!r}")
     a, b = scene.semi_length, scene.semi_width
-    base = min(a, b, lam / 2.0)
-    h = base / resolution if element_size is None else v.positive("element_size", element_size)
+    if per_wavelength is None:
+        per_wl = 2.0 * resolution
+    else:
+        per_wl = v.positive("per_wavelength", per_wavelength)
+        if per_wl < MIN_ELEMENTS_PER_WAVELENGTH:
+            raise ResolutionError(
+                f"mesh too coarse for the wavelength: per_wavelength = {per_wl!r} elements "
+                f"per shortest wavelength; at least {MIN_ELEMENTS_PER_WAVELENGTH:g} are "
+                "needed: raise per_wavelength"
+            )
+    if element_size is None:
+        h_zone = min(a, b) / resolution
+        h = min(h_zone, lam / per_wl)
+    else:  # an explicit size: one layer
+        h = h_zone = v.positive("element_size", element_size)
     per_a = min(a, b) / h
     per_lam = lam / h
     if per_a < MIN_ELEMENTS_PER_SEMI_LENGTH or per_lam < MIN_ELEMENTS_PER_WAVELENGTH:
@@ -285,7 +335,8 @@ def block_layout(
             f"mesh too coarse: element size {h:.4g} m gives {per_a:.2f} elements per contact "
             f"semi-axis min(a, b) = {min(a, b):.4g} m (>= {MIN_ELEMENTS_PER_SEMI_LENGTH} "
             f"required) and {per_lam:.2f} per shortest wavelength {lam:.4g} m (>= "
-            f"{MIN_ELEMENTS_PER_WAVELENGTH} required); raise resolution or lower element_size"
+            f"{MIN_ELEMENTS_PER_WAVELENGTH} required); raise resolution or per_wavelength, "
+            "or lower element_size"
         )
     if zone is None:
         zone = (x0 - 1.25 * a, x1 + 1.25 * a)
@@ -307,6 +358,10 @@ def block_layout(
     y_max = zw + length
     zy0 = -zw if symmetry == "full" else 0.0
     zone_depth = zone_depth_factor * max(a, b)
+    if wave_depth is None or h == h_zone:
+        depth_wave = zone_depth
+    else:
+        depth_wave = min(v.positive("wave_depth", wave_depth) * lam, zone_depth)
     extent = max(zw - zy0, min(zx1 - zx0, 3.0 * a))  # one contact, not the sweep range
     if length < 2.5 * extent:
         raise ContactEdgeError(
@@ -332,6 +387,9 @@ def block_layout(
         zone_y=(zy0, zw),
         zone_depth=zone_depth,
         h_contact=h,
+        h_zone=h_zone,
+        wave_depth=depth_wave,
+        per_wavelength=per_wl,
         h_max=h_max,
         growth=growth,
         symmetry=symmetry,
@@ -413,12 +471,16 @@ def _mesh(gmsh, layout: BlockLayout, order: int) -> None:
 
     (zx0, zx1), (zy0, zy1) = layout.zone_x, layout.zone_y
     depth, h_c, rate, h_max = layout.zone_depth, layout.h_contact, layout.growth, layout.h_max
+    wave, h_z = layout.wave_depth, layout.h_zone
 
     def size(dim, tag, x, y, z, lc):  # gmsh size callback: BlockLayout.size on floats
         dx = max(zx0 - x, x - zx1, 0.0)  # (scalar math: numpy costs ~70 us a call)
         dy = max(zy0 - y, y - zy1, 0.0)
+        lateral = dx * dx + dy * dy
+        dw = max(-z - wave, 0.0)
         dz = max(-z - depth, 0.0)
-        return min(h_c + rate * math.sqrt(dx * dx + dy * dy + dz * dz), h_max)
+        hw = h_c + rate * math.sqrt(lateral + dw * dw)
+        return min(hw, h_z + rate * math.sqrt(lateral + dz * dz), h_max)
 
     gmsh.model.mesh.setSizeCallback(size)
     gmsh.model.mesh.generate(3)

@@ -23,6 +23,12 @@ Cases (issue 5; seed Figs 5, 6, 8):
     profile, |x_c| <= 0.55 m, spacing a/8. The finite-element reference takes the 25
     positions across the cusp, every a/4 with |x_c| <= 3a.
 
+The finite-element coverage is declared twice (:data:`FEM_COVERAGE`): ``"stored"``, what
+the files in ``validation/reference`` hold (the subsets above), and ``"full"``, the
+generation plan of issue 13: every key of every Fig. 6 band at the levels of
+:data:`FEM_LEVELS` (per contact semi-axis and per wavelength), its finer level in the
+bands up to 2.5, and every dipped-joint position.
+
 Model options per accuracy level are in :data:`LEVELS` (every registered model of
 :mod:`filters.models`; the ones without a resolution knob have the single level
 "default"), and :func:`stored_level` names the level a model's stored output is compared
@@ -39,6 +45,7 @@ import contextlib
 import dataclasses
 import inspect
 import math
+import os
 import sys
 import time
 from collections.abc import Callable, Mapping
@@ -74,6 +81,41 @@ __all__ = [
     "scene_record",
 ]
 
+#: The finite-element coverages (module docstring). The environment variable
+#: ``CONTACT_FILTERS_FEM_COVERAGE`` selects one at import (default "stored": the stored
+#: files match it; the generation of the issue-13 files runs with "full", and the
+#: default becomes "full" once they are stored).
+FEM_COVERAGES = ("stored", "full")
+FEM_COVERAGE = os.environ.get("CONTACT_FILTERS_FEM_COVERAGE", "stored")
+if FEM_COVERAGE not in FEM_COVERAGES:
+    raise ValueError(
+        f"CONTACT_FILTERS_FEM_COVERAGE must be one of {FEM_COVERAGES}, got {FEM_COVERAGE!r}"
+    )
+
+#: Finite-element levels per coverage. "full" (issue 13 pilots, CR 10): elements per
+#: min(a, b) and per shortest wavelength on the contact face, the wavelength's size down
+#: to half a wavelength, the graded bulk's growth per level (:mod:`meshes.block`). In the
+#: 1.0 (notch) band at CR 10 the three differ by 0.11 and 0.14 dB (band levels -22.87,
+#: -22.76, -22.90 dB; Boussinesq -22.82); at f_ND = 5.62, 205-270 thousand DOFs, 9.5 GB at
+#: the fine level.
+FEM_LEVELS: dict[str, dict[str, dict]] = {
+    "stored": {
+        "fine": {"resolution": 6.0},
+        "coarse": {"resolution": 4.0},
+        "finer": {"resolution": 8.0},
+    },
+    "full": {
+        "fine": {"resolution": 8.0, "per_wavelength": 8.0, "growth": 0.2, "wave_depth": 0.5},
+        "coarse": {"resolution": 6.0, "per_wavelength": 6.0, "growth": 0.3, "wave_depth": 0.5},
+        "finer": {
+            "resolution": 10.0,
+            "per_wavelength": 10.0,
+            "growth": 0.15,
+            "wave_depth": 0.5,
+        },
+    },
+}
+
 #: Accuracy levels of the models with a resolution knob. "fine" is the reference;
 #: "finer" (where affordable) and "coarse" show its convergence.
 _RESOLUTION_LEVELS: dict[str, dict[str, dict]] = {
@@ -82,11 +124,7 @@ _RESOLUTION_LEVELS: dict[str, dict[str, dict]] = {
         "coarse": {"resolution": 16.0},
         "finer": {"resolution": 64.0},
     },
-    "fem": {
-        "fine": {"resolution": 6.0},
-        "coarse": {"resolution": 4.0},
-        "finer": {"resolution": 8.0},
-    },
+    "fem": FEM_LEVELS[FEM_COVERAGE],
 }
 
 #: Model options per accuracy level, for every registered model (``validation`` imports
@@ -305,11 +343,14 @@ def _fig6_point(cr: float) -> Callable[[str, dict, str], dict]:
 
 
 #: Highest f_ND of the finite-element Fig. 6 points per curvature ratio (an upper band
-#: edge): above it the mesh must resolve half-wavelengths shorter than 0.7 a and one
-#: point costs minutes on this machine (issue 5 note). CR 10 (the seed's figure) to the
-#: 1.25 band; CR 1 and 0.3 to the 0.63 band (28 values), which holds the lost trough
-#: contact of CR 0.3.
-FIG6_FEM_MAX_F_ND = {10.0: 1.42, 1.0: 0.71, 0.3: 0.71}
+#: edge), per coverage. "stored": CR 10 (the seed's figure) to the 1.25 band; CR 1 and
+#: 0.3 to the 0.63 band (28 values), which holds the lost trough contact of CR 0.3 (issue
+#: 5: above it a point cost minutes on the SNES path). "full": every key, to the upper
+#: edge of the 5 band (f_ND = 5.62, wavelength 0.36 a).
+FIG6_FEM_MAX_F_ND = {
+    "stored": {10.0: 1.42, 1.0: 0.71, 0.3: 0.71},
+    "full": dict.fromkeys((10.0, 1.0, 0.3), 5.63),
+}[FEM_COVERAGE]
 
 
 #: Per reference model and case: the Fig. 6 bands (centre f_ND -> measured
@@ -323,17 +364,25 @@ FIG6_FEM_MAX_F_ND = {10.0: 1.42, 1.0: 0.71, 0.3: 0.71}
 #: Boussinesq reference there; a strict expected failure in
 #: ``validation/test_reference.py`` carries the figure, so a converged FE run shows up as
 #: an unexpected pass. (The 0.63 band, 0.346 dB between resolutions 4 and 6, is
-#: converged: 6 and 8 differ by 0.081 dB.)
+#: converged: 6 and 8 differ by 0.081 dB.) With the "full" coverage (:data:`FEM_LEVELS`)
+#: none: in that band its three levels differ by 0.11 and 0.14 dB (issue 13 pilots).
 UNCONVERGED_BANDS: dict[str, dict[str, dict[float, float]]] = {
-    "fem": {"fig6_cr10": {1.0: 0.632}},
-}
+    "stored": {"fem": {"fig6_cr10": {1.0: 0.632}}},
+    "full": {},
+}[FEM_COVERAGE]
 
 
 #: Fig. 6 bands (by curvature ratio) the finite elements also compute at the "finer"
-#: level (resolution 8): the bands where resolutions 4 and 6 differ most, so the fine
-#: level is checked against a finer one where it converges slowest. Only the f_ND points
-#: inside these bands (edges included) are computed at that level.
-FIG6_FEM_FINER_BANDS: dict[float, tuple[float, ...]] = {10.0: (0.63, 1.0)}
+#: level; only the f_ND points inside these bands (edges included) are computed at that
+#: level. "stored" (resolution 8): the bands where resolutions 4 and 6 differ most.
+#: "full": every band up to 2.5, where a finer point costs at most 2-3 min and 5 GB
+#: (issue 13 pilots); above, the fine level is checked against the coarse one.
+FIG6_FEM_FINER_BANDS: dict[float, tuple[float, ...]] = {
+    "stored": {10.0: (0.63, 1.0)},
+    "full": dict.fromkeys(
+        (10.0, 1.0, 0.3), tuple(round(float(c), 3) for c in bands.band_centres(0.1, 2.5))
+    ),
+}[FEM_COVERAGE]
 
 
 def _keys_in_bands(keys: tuple[str, ...], nominal) -> tuple[str, ...]:
@@ -378,6 +427,14 @@ DIPPED_CHUNK = 40  # positions per checkpointed sweep
 #: in sweeps of DIPPED_FEM_CHUNK positions (the FE costs 10-60 s per position).
 DIPPED_FEM_EXTENT = 3.0
 DIPPED_FEM_CHUNK = 5
+#: The finite-element coverage of the dipped cases (:data:`FEM_COVERAGE`): its keys
+#: (None: every chunk of DIPPED_CHUNK positions, the whole profile) and the positions
+#: sharing one mesh (group_span, in contact semi-lengths a). "stored": the cusp chunks, one
+#: mesh per chunk of 5; "full": every position, one mesh per chunk of 40 (39 a / 8 wide).
+DIPPED_FEM = {
+    "stored": {"keys": "cusp", "group_span": 1.0, "positions": "every a/4 with |x_c| <= 3a"},
+    "full": {"keys": None, "group_span": 5.0, "positions": "every position"},
+}[FEM_COVERAGE]
 
 
 def dipped_profile(scene: Scene) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -427,6 +484,7 @@ def _dipped_case(load: float) -> Case:
     _, _, positions = dipped_profile(scene)
     chunks = math.ceil(positions.size / DIPPED_CHUNK)
     n_fem = math.ceil(dipped_fem_positions(scene).size / DIPPED_FEM_CHUNK)
+    fem_keys = {"fem": tuple(f"cusp{i}" for i in range(n_fem))} if DIPPED_FEM["keys"] else {}
     return Case(
         f"dipped_{load / 1e3:g}kN",
         f"dipped joint (Eq. 16, h = 3 mm, l = 0.5 m) at "
@@ -441,10 +499,10 @@ def _dipped_case(load: float) -> Case:
             "half_length_m": 0.5,
             "extent_m": DIPPED_EXTENT,
             "positions": int(positions.size),
-            "fem_positions": "every a/4 with |x_c| <= 3a",
+            "fem_positions": DIPPED_FEM["positions"],
         },
-        subsets={"fem": tuple(f"cusp{i}" for i in range(n_fem))},
-        model_options={"fem": {"group_span": 1.0}},  # one mesh per sweep of 5 positions
+        subsets=fem_keys,
+        model_options={"fem": {"group_span": DIPPED_FEM["group_span"]}},
         scene=scene,
     )
 

@@ -152,3 +152,27 @@ def test_fields_of_the_condensed_solution(tmp_path):
     u = grid.point_data["displacement"]
     assert_allclose(-u[:, 2].min(), S40.approach, rtol=1e-2)
     assert grid.point_data["contact_pressure"].max() > 0.5 * S40.peak_pressure
+
+
+@pytest.mark.parametrize("n", [1, 7, 1300])  # 1300 > 2 blocks of the triangle copies
+def test_spd_inverse_is_the_inverse_of_the_symmetric_part(n):
+    """spd_inverse shall return the inverse of (S + S^T)/2 of a positive definite S to
+    1e-12 relative (a condition number ~ 10: round-off ~ n eps), exactly symmetric, in
+    the array it was given; and refuse a matrix that is not positive definite."""
+    from fem.condensed import spd_inverse
+
+    rng = np.random.default_rng(7)
+    m = rng.standard_normal((n, n))
+    s = m @ m.T / n + np.eye(n)
+    s[0, -1] += 1e-9  # a slightly unsymmetric Schur complement, as MUMPS returns
+    want = np.linalg.inv(0.5 * (s + s.T))
+    a = np.asfortranarray(s)
+    got = spd_inverse(a)
+    assert got is a
+    assert_allclose(got, want, rtol=0, atol=1e-12 * np.abs(want).max())
+    assert np.array_equal(got, got.T)
+    bad = np.asfortranarray(np.diag(np.r_[np.ones(n - 1), -1.0]))
+    with pytest.raises(ConvergenceError, match="positive definite"):
+        spd_inverse(bad)
+    with pytest.raises(ValueError, match="Fortran"):
+        spd_inverse(np.ascontiguousarray(np.ones((3, 2))))

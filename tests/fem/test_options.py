@@ -19,6 +19,8 @@ def test_defaults_are_the_documented_ones():
     expected = {
         "method": "condensed",
         "resolution": 6.0,
+        "per_wavelength": None,
+        "wave_depth": None,
         "block_size": 20.0,
         "symmetry": "auto",
         "geometry": "flat",
@@ -57,6 +59,9 @@ def test_registry_builds_the_record_from_the_validation_options():
         ({"far_field": "free"}, ValueError, "far_field"),
         ({"resolution": 1.0}, ResolutionError, "resolution"),
         ({"resolution": -1.0}, ValueError, "resolution"),
+        ({"per_wavelength": 3.0}, ResolutionError, "per_wavelength"),
+        ({"per_wavelength": -8.0}, ValueError, "per_wavelength"),
+        ({"wave_depth": 0.0}, ValueError, "wave_depth"),
         ({"block_size": 2.0}, ContactEdgeError, "block_size"),
         ({"penalty": 0.0}, ValueError, "penalty"),
         ({"growth": 1.5}, ValueError, "growth"),

@@ -3,7 +3,13 @@
 import numpy as np
 import pytest
 
-from fem._profile import contact_zone, search_offsets, surface_function, touch_height
+from fem._profile import (
+    contact_zone,
+    search_offsets,
+    shortest_wavelength,
+    surface_function,
+    touch_height,
+)
 from filters import Scene
 from filters.errors import ContactEdgeError
 from filters.roughness import amplitude_for_curvature_ratio
@@ -56,3 +62,38 @@ def test_touch_at_the_end_of_the_search_raises():
     off = search_offsets(5e-3)
     with pytest.raises(ContactEdgeError, match="first touches"):
         touch_height(off, 1e-3 * off**2 / off.max() ** 2 + off**2, 0.46)
+
+
+@pytest.mark.parametrize("periods", [4.0, 8.25, 40.0])
+def test_shortest_wavelength_of_a_cosine_is_its_wavelength(periods):
+    """The shortest wavelength of a cosine shall be its wavelength within 1 %, however
+    few periods (>= 4, as the Fig. 6 profiles) the record holds (a Hann window's leakage
+    read 25 % short over 8.25)."""
+    lam = 8.26e-3
+    x = np.linspace(0.0, periods * lam, 4001)
+    r = 1e-6 * np.cos(2 * np.pi * x / lam + 0.3)
+    assert shortest_wavelength(x, r) == pytest.approx(lam, rel=1e-2)
+
+
+def test_shortest_wavelength_of_two_cosines_is_the_shorter():
+    """With a second cosine at 10 % of the first's amplitude, the shorter wavelength shall
+    be found (above the 1e-2 level) within 1 %; at 0.1 % (below the level) the longer."""
+    x = np.linspace(0.0, 0.1, 8001)
+    lam1, lam2 = 8.26e-3, 1.7e-3
+
+    def r(weak):
+        return np.cos(2 * np.pi * x / lam1) + weak * np.cos(2 * np.pi * x / lam2)
+
+    assert shortest_wavelength(x, r(0.1)) == pytest.approx(lam2, rel=1e-2)
+    assert shortest_wavelength(x, r(1e-3)) == pytest.approx(lam1, rel=1e-2)
+
+
+def test_shortest_wavelength_of_a_broad_spectrum_is_the_level_crossing():
+    """A spectrum that decays smoothly (a cusp: amplitude ~ 1/k^2) shall keep the highest
+    frequency at 1e-2 of the largest, not a peak below it: its wavelength lies near
+    the record length over sqrt(100) ~ 1/10 of it (a cusp's spectrum falls as 1/k^2)."""
+    x = np.linspace(-0.5, 0.5, 20001)
+    r = np.abs(x)  # a cusp, detrended to a tent
+    lam = shortest_wavelength(x, r)
+    assert 0.02 < lam < 0.2
+    assert lam < shortest_wavelength(x, np.cos(2 * np.pi * x))  # far shorter than a tone's

@@ -73,6 +73,35 @@ def test_size_field_is_graded():
     )
 
 
+def test_wavelength_layer_follows_the_wavelength():
+    """With per_wavelength and wave_depth the face size shall be lambda / per_wavelength
+    down to wave_depth wavelengths, then grow (rate growth) but never exceed the zone's
+    min(a, b) / resolution above the zone depth; the default keeps one layer."""
+    a, lam, g = SCENE.semi_length, 0.36 * SCENE.semi_length, 0.2
+    lay = block_layout(
+        SCENE, resolution=6, shortest_wavelength=lam, per_wavelength=8, wave_depth=0.5, growth=g
+    )
+    assert_allclose(lay.h_contact, lam / 8, rtol=1e-12, err_msg="face size per wavelength")
+    assert_allclose(lay.h_zone, a / 6, rtol=1e-12, err_msg="zone size per semi-axis")
+    assert_allclose(lay.wave_depth, lam / 2, rtol=1e-12, err_msg="layer depth")
+    assert_allclose(lay.size(0.0, 0.0, -0.99 * lam / 2), lay.h_contact, rtol=1e-12)
+    d = 0.1 * a
+    assert_allclose(lay.size(0.0, 0.0, -lam / 2 - d), lam / 8 + g * d, rtol=1e-12)
+    assert lay.size(0.0, 0.0, -0.49 * a) <= a / 6 * (1 + 1e-12)
+    one = block_layout(SCENE, resolution=6, shortest_wavelength=lam, per_wavelength=8)
+    assert one.wave_depth == one.zone_depth, "default: the whole zone at the face size"
+    assert_allclose(one.size(0.0, 0.0, -0.49 * a), lam / 8, rtol=1e-12)
+
+
+def test_too_few_elements_per_wavelength_raise_naming_the_parameter():
+    """per_wavelength below 4 shall raise ResolutionError naming per_wavelength, before
+    any meshing, whether or not the wavelength governs the size."""
+    with pytest.raises(ResolutionError, match="per_wavelength"):
+        block_layout(SCENE, resolution=6, shortest_wavelength=1e-3, per_wavelength=3)
+    with pytest.raises(ResolutionError, match="per_wavelength"):
+        block_layout(SCENE, resolution=6, per_wavelength=3.9)  # smooth: a governs
+
+
 @pytest.fixture
 def gmsh_session():
     gmsh = pytest.importorskip("gmsh")
@@ -120,3 +149,28 @@ def test_rough_block_top_nodes_lie_on_the_surface(gmsh_session):
         atol=1e-12,
         err_msg="top nodes at the cosine surface",
     )
+
+
+def test_wavelength_layer_meshes_the_face_finely_and_the_bulk_cheaply(gmsh_session):
+    """A block refined to half a wavelength deep shall mesh the contact face at the
+    wavelength's size (mean top-face edge within 30 % of h_c in the zone) with fewer cells
+    than the same block refined over the whole zone depth."""
+    gmsh = gmsh_session
+    lam = 0.5 * SCENE.semi_length
+    kw = dict(resolution=3, block_size=6.0, growth=0.6, shortest_wavelength=lam, per_wavelength=6)
+    cells = {}
+    for depth in (0.5, None):
+        lay = block_layout(SCENE, wave_depth=depth, **kw)
+        cells[depth] = build_flat_block(lay).cells
+        if depth is None:
+            continue
+        tags = gmsh.model.getEntitiesForPhysicalGroup(2, TAGS["top"])
+        _, conn = gmsh.model.mesh.getElementsByType(2, int(tags[0]))
+        ntag, xyz, _ = gmsh.model.mesh.getNodes()
+        pos = dict(zip(ntag.tolist(), xyz.reshape(-1, 3), strict=True))
+        tri = np.array([[pos[int(t)] for t in row] for row in conn.reshape(-1, 3)])
+        inside = (tri[:, :, 0].max(1) < lay.zone_x[1]) & (tri[:, :, 1].max(1) < lay.zone_y[1])
+        edges = np.linalg.norm(tri[inside] - np.roll(tri[inside], 1, axis=1), axis=2)
+        assert_allclose(edges.mean(), lay.h_contact, rtol=0.3, err_msg="face size in zone")
+        gmsh.model.remove()
+    assert cells[0.5] < 0.8 * cells[None], cells

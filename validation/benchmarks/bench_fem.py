@@ -7,8 +7,10 @@ Each ``study_*`` function computes and returns its numbers (a list of dict rows)
 
 Studies: hertz, load, mesh, block, penalty, cosine, dipped, condensed (condensed solver
 against the SNES VI baseline in the same run, with the ratios), hertz_warm, costs4,
-costs6, costs8 (condensed per-position costs; one per process for the peak memory)
-(default: all).
+costs6, costs8 (condensed per-position costs; one per process for the peak memory),
+pilots (the issue-13 levels at chosen Fig. 6 keys and dipped chunks, one process each;
+about 1 h on one core) (default: all but pilots). ``bench_fem pilot CASE INDEX LEVEL``
+runs one.
 Times are wall and CPU seconds of this process; the machine is shared, so CPU
 time is the better measure of cost.
 """
@@ -406,6 +408,81 @@ def _cost_row(case: str, sw, wall: float, cpu: float, st: dict) -> dict:
     }
 
 
+#: The issue-13 pilots, (case, key index, level) of the "full" finite-element coverage
+#: (validation/cases.py): the CR 10 notch band (keys 30-33) at the three levels, the 5
+#: band (keys 51-54) at fine and coarse, f_ND = 5.62 at CR 1 and 0.3, and two dipped-joint
+#: chunks of 40 positions at 50 kN (key 0 on the flat beyond the joint, 20 across the cusp).
+PILOTS: tuple[tuple[str, int, str], ...] = (
+    *(("fig6_cr10", k, lv) for k in (30, 31, 32, 33) for lv in ("coarse", "fine", "finer")),
+    *(("fig6_cr10", k, lv) for k in (51, 52, 53, 54) for lv in ("coarse", "fine")),
+    *((c, 54, lv) for c in ("fig6_cr1", "fig6_cr0p3") for lv in ("coarse", "fine")),
+    *(("dipped_50kN", k, lv) for k in (0, 20) for lv in ("coarse", "fine")),
+)
+
+
+def pilot_point(case: str, index: int, level: str) -> dict:
+    """One key of ``case`` (by index) at a finite-element level, computed as the reference
+    generator does (the case's FE options, then the level's): its row, wall and CPU time
+    [s], peak resident memory [MB] and the factorisation statistics. Run it with
+    ``CONTACT_FILTERS_FEM_COVERAGE=full`` for the issue-13 levels."""
+    import resource
+
+    import fem
+    from validation import cases
+
+    c = cases.CASES[case]
+    key = c.keys[index]
+    options = {**c.model_options.get("fem", {}), **cases.LEVELS["fem"][level], "progress": False}
+    fem.statistics(**options)  # forget earlier runs
+    row, wall, cpu = _timed(lambda: c.compute("fem", options, key))
+    st = fem.statistics(**options)
+    return {
+        "case": case,
+        "key": key,
+        "level": level,
+        "coverage": cases.FEM_COVERAGE,
+        "wall_s": wall,
+        "cpu_s": cpu,
+        "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0,
+        **{k: st.get(k) for k in ("dofs", "zone_dofs", "factor_time_s", "factor_memory_mb")},
+        "row": row,
+    }
+
+
+def study_pilots(points=PILOTS) -> list[dict]:
+    """The pilots, each in its own process (its peak memory; one core: BLAS and OpenMP
+    threads at 1) with the full coverage: H (Fig. 6) or the largest |q| difference to the
+    Boussinesq fine reference (dipped), cost and memory per point."""
+    import json
+    import os
+    import subprocess
+
+    env = {
+        **os.environ,
+        "CONTACT_FILTERS_FEM_COVERAGE": "full",
+        **dict.fromkeys(("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"), "1"),
+    }
+    rows = []
+    for case, index, level in points:
+        cmd = [sys.executable, "-m", "validation.benchmarks.bench_fem", "pilot", case]
+        run = subprocess.run(
+            [*cmd, str(index), level], env=env, capture_output=True, text=True, check=True
+        )
+        out = json.loads(run.stdout.strip().splitlines()[-1])
+        row = out.pop("row")
+        if "H" in row:
+            out["H"] = row["H"]
+        else:
+            from validation import cases
+
+            bq, _ = cases.load(case, "boussinesq", "fine")
+            i0 = cases.DIPPED_CHUNK * index
+            ref = bq["q_m"][i0 : i0 + len(row["q_m"])]
+            out["max_dq_boussinesq_um"] = 1e6 * float(np.max(np.abs(np.array(row["q_m"]) - ref)))
+        rows.append(out)
+    return rows
+
+
 STUDIES = {
     "hertz": study_hertz,
     "load": study_load,
@@ -419,6 +496,7 @@ STUDIES = {
     "costs4": functools.partial(study_costs, 4.0),
     "costs6": functools.partial(study_costs, 6.0),
     "costs8": functools.partial(study_costs, 8.0),
+    "pilots": study_pilots,
 }
 
 
@@ -444,7 +522,7 @@ def print_table(name: str, rows: list[dict]) -> None:
 
 def main(names: list[str] | None = None) -> dict:
     """Run the named studies (default all), print their tables, return the rows."""
-    names = list(STUDIES) if not names else names
+    names = [n for n in STUDIES if n != "pilots"] if not names else names
     out = {}
     for name in names:
         rows, wall, cpu = _timed(STUDIES[name])
@@ -470,4 +548,10 @@ def main(names: list[str] | None = None) -> dict:
 
 
 if __name__ == "__main__":
-    main(sys.argv[1:])
+    if sys.argv[1:2] == ["pilot"]:  # one pilot point (study_pilots runs each this way)
+        import json
+
+        case, index, level = sys.argv[2], int(sys.argv[3]), sys.argv[4]
+        print(json.dumps(pilot_point(case, index, level), default=float))
+    else:
+        main(sys.argv[1:])

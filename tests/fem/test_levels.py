@@ -1,0 +1,115 @@
+"""The finite-element coverage declared for the issue-13 generation (validation/cases.py,
+``CONTACT_FILTERS_FEM_COVERAGE=full``): every point of every case, at levels whose meshes
+resolve every Fig. 6 wavelength.
+
+The declarations are read in a fresh interpreter with the switch set (the import-time
+default is the stored coverage, which the stored files match).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+
+import pytest
+
+from filters.errors import ResolutionError
+
+_PROBE = r"""
+import json, math
+import numpy as np
+from validation import cases
+from filters import analysis, roughness
+from fem._profile import shortest_wavelength
+from meshes.block import block_layout
+
+out = {"coverage": cases.FEM_COVERAGE, "unconverged": cases.UNCONVERGED_BANDS, "cases": {}}
+for name, c in cases.CASES.items():
+    out["cases"][name] = {
+        level: sorted(set(c.keys) - set(c.keys_for("fem", level))) for level in cases.LEVELS["fem"]
+    }
+f = cases.fig6_f_nd()[-1]
+s = cases.S40
+lam = 2 * s.semi_length / f
+x, r = analysis.cosine_profile(s, wavelength=lam, amplitude=1e-8)
+out["per_wavelength"] = {}
+for level, opts in cases.LEVELS["fem"].items():
+    keep = ("resolution", "per_wavelength", "wave_depth", "growth")
+    lay = block_layout(s, shortest_wavelength=shortest_wavelength(x, r),
+                       **{k: v for k, v in opts.items() if k in keep})
+    out["per_wavelength"][level] = [lam / lay.h_contact, lay.wave_depth / lam]
+print(json.dumps(out))
+"""
+
+
+def _declarations(coverage: str) -> dict:
+    env = {**os.environ, "CONTACT_FILTERS_FEM_COVERAGE": coverage}
+    run = subprocess.run(
+        [sys.executable, "-c", _PROBE], env=env, capture_output=True, text=True, check=False
+    )
+    assert run.returncode == 0, run.stderr[-2000:]
+    return json.loads(run.stdout)
+
+
+@pytest.fixture(scope="module")
+def full():
+    return _declarations("full")
+
+
+def test_full_coverage_takes_every_point_of_every_case(full):
+    """With the full coverage the finite elements shall compute every key of every case at
+    the fine and coarse levels (every Fig. 6 f_ND up to 5.62, every dipped-joint
+    position), and declare no band unconverged."""
+    assert full["coverage"] == "full"
+    missing = {
+        case: {lv: keys for lv, keys in by.items() if keys and lv != "finer"}
+        for case, by in full["cases"].items()
+    }
+    assert not any(missing.values()), missing
+    assert full["unconverged"] == {}
+    # the finer level: every Fig. 6 key up to the 2.5 band's upper edge (2.82), none above
+    for case in ("fig6_cr10", "fig6_cr1", "fig6_cr0p3"):
+        left = [float(k) for k in full["cases"][case]["finer"]]
+        assert len(left) == 9 and min(left) > 2.818, (case, left)
+
+
+def test_full_levels_resolve_the_shortest_fig6_wavelength(full):
+    """At f_ND = 5.62 (wavelength 0.36 a) every declared level shall put at least 6
+    elements per wavelength on the contact face, down to half a wavelength."""
+    for level, (per_lam, depth) in full["per_wavelength"].items():
+        assert per_lam >= 6.0 * 0.99, (level, per_lam)  # the estimated wavelength: 1 %
+        assert depth == pytest.approx(0.5, rel=1e-2), (level, depth)
+
+
+def test_stored_coverage_is_the_default():
+    """Without the switch the declarations shall be those of the stored files (the notch
+    band at CR 10 declared unconverged, the Fig. 6 FE to f_ND = 1.41 at CR 10)."""
+    env = {k: v for k, v in os.environ.items() if k != "CONTACT_FILTERS_FEM_COVERAGE"}
+    probe = (
+        "from validation import cases; c = cases.CASES['fig6_cr10']; "
+        "print(cases.FEM_COVERAGE, len(c.keys_for('fem')), cases.UNCONVERGED_BANDS)"
+    )
+    run = subprocess.run(
+        [sys.executable, "-c", probe], env=env, capture_output=True, text=True, check=True
+    )
+    assert run.stdout.split()[:2] == ["stored", "37"], run.stdout
+
+
+def test_unknown_coverage_raises_naming_the_switch():
+    """An unknown coverage shall raise ValueError naming the environment variable."""
+    env = {**os.environ, "CONTACT_FILTERS_FEM_COVERAGE": "most"}
+    run = subprocess.run(
+        [sys.executable, "-c", "import validation.cases"], env=env, capture_output=True, text=True
+    )
+    assert run.returncode != 0 and "CONTACT_FILTERS_FEM_COVERAGE" in run.stderr
+
+
+def test_a_level_too_coarse_for_the_wavelength_raises():
+    """A level with fewer than 4 elements per wavelength shall be refused with a
+    ResolutionError naming per_wavelength (the mesh would not resolve the cosine)."""
+    import fem
+
+    with pytest.raises(ResolutionError, match="per_wavelength"):
+        fem.Options(resolution=8.0, per_wavelength=3.0)
