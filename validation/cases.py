@@ -23,11 +23,13 @@ Cases (issue 5; seed Figs 5, 6, 8):
     profile, |x_c| <= 0.55 m, spacing a/8. The finite-element reference takes the 25
     positions across the cusp, every a/4 with |x_c| <= 3a.
 
-The finite-element coverage is declared twice (:data:`FEM_COVERAGE`): ``"stored"``, what
-the files in ``validation/reference`` hold (the subsets above), and ``"full"``, the
-generation plan of issue 13: every key of every Fig. 6 band at the levels of
-:data:`FEM_LEVELS` (per contact semi-axis and per wavelength), its finer level in the
-bands up to 2.5, and every dipped-joint position.
+The finite-element coverage is declared twice, per case (:func:`fem_coverage`):
+``"stored"``, the subsets above, and ``"full"``, the generation plan of issue 13: every key
+of every Fig. 6 band at the levels of :data:`FEM_LEVELS` (per contact semi-axis and per
+wavelength; the finer level in the same two bands at CR 10), and every dipped-joint
+position. A case is declared with the full coverage once its full files are stored
+(:data:`FULL_FEM_CASES`), so the full files land case by case; the generation of the
+others runs with ``CONTACT_FILTERS_FEM_COVERAGE=full``.
 
 Model options per accuracy level are in :data:`LEVELS` (every registered model of
 :mod:`filters.models`; the ones without a resolution knob have the single level
@@ -66,6 +68,11 @@ __all__ = [
     "LEVELS",
     "RUN_OPTIONS",
     "UNCONVERGED_BANDS",
+    "FEM_COVERAGE",
+    "FULL_FEM_CASES",
+    "fem_coverage",
+    "level_options",
+    "declared_options",
     "NOT_STORED",
     "STORED",
     "stored",
@@ -82,15 +89,30 @@ __all__ = [
 ]
 
 #: The finite-element coverages (module docstring). The environment variable
-#: ``CONTACT_FILTERS_FEM_COVERAGE`` selects one at import (default "stored": the stored
-#: files match it; the generation of the issue-13 files runs with "full", and the
-#: default becomes "full" once they are stored).
+#: ``CONTACT_FILTERS_FEM_COVERAGE`` is read at import: "stored" (default) declares every
+#: case as its files are stored (:func:`fem_coverage`), "full" declares every case with
+#: the full coverage (the generation of the issue-13 files).
 FEM_COVERAGES = ("stored", "full")
 FEM_COVERAGE = os.environ.get("CONTACT_FILTERS_FEM_COVERAGE", "stored")
 if FEM_COVERAGE not in FEM_COVERAGES:
     raise ValueError(
         f"CONTACT_FILTERS_FEM_COVERAGE must be one of {FEM_COVERAGES}, got {FEM_COVERAGE!r}"
     )
+
+#: The cases whose finite-element files of the full coverage are stored (every level the
+#: manifest declares for them): these are declared with the full coverage by default.
+FULL_FEM_CASES: frozenset[str] = frozenset()
+
+
+def fem_coverage(case: str) -> str:
+    """The finite-element coverage declared for ``case``: "full" when the switch says so
+    or the case's full files are stored (:data:`FULL_FEM_CASES`), else "stored".
+
+    >>> fem_coverage("fig6_cr10") in FEM_COVERAGES
+    True
+    """
+    return "full" if FEM_COVERAGE == "full" or case in FULL_FEM_CASES else "stored"
+
 
 #: Finite-element levels per coverage. "full" (issue 13 pilots, CR 10): elements per
 #: min(a, b) and per shortest wavelength on the contact face, the wavelength's size down
@@ -124,7 +146,7 @@ _RESOLUTION_LEVELS: dict[str, dict[str, dict]] = {
         "coarse": {"resolution": 16.0},
         "finer": {"resolution": 64.0},
     },
-    "fem": FEM_LEVELS[FEM_COVERAGE],
+    "fem": FEM_LEVELS["stored"],  # per case: Case.level_options, :func:`level_options`
 }
 
 #: Model options per accuracy level, for every registered model (``validation`` imports
@@ -201,6 +223,10 @@ class Case:
         (model, level) -> the keys that level computes, where a level is only run where
         it is needed (the finite elements at "finer": the bands the fine level
         converges slowest in, :data:`FIG6_FEM_FINER_BANDS`).
+    level_options : dict
+        (model, level) -> the options of that level for this case, in place of
+        :data:`LEVELS` (the finite elements of a case with the full coverage,
+        :data:`FEM_LEVELS`).
     scene : Scene or None
         The scene of every point, for a case with one scene (None: several).
     """
@@ -214,6 +240,7 @@ class Case:
     subsets: dict = field(default_factory=dict)
     model_options: dict = field(default_factory=dict)
     level_subsets: dict = field(default_factory=dict)
+    level_options: dict = field(default_factory=dict)
     scene: Scene | None = None
 
     def keys_for(self, model: str, level: str | None = None) -> tuple[str, ...]:
@@ -226,6 +253,36 @@ class Case:
     def partial_level(self, model: str, level: str) -> bool:
         """True when ``level`` covers fewer keys than ``model``'s other levels."""
         return (model, level) in self.level_subsets
+
+
+def _fem_level_options(coverage: str) -> dict:
+    """Case.level_options of the finite elements for a coverage (none for "stored": the
+    :data:`LEVELS` are its levels)."""
+    if coverage == "stored":
+        return {}
+    return {("fem", level): dict(opts) for level, opts in FEM_LEVELS[coverage].items()}
+
+
+def level_options(case: str, model: str, level: str) -> dict:
+    """The options of ``model`` at ``level`` for ``case``: the case's own
+    (``Case.level_options``) or else :data:`LEVELS`.
+
+    >>> level_options("fig6_cr10", "boussinesq", "fine")
+    {'resolution': 32.0}
+    """
+    c = CASES[case]
+    return dict(c.level_options.get((model, level), LEVELS[model][level]))
+
+
+def declared_options(case: str, model: str, level: str) -> dict:
+    """The options a file ``<case>__<model>__<level>`` is generated with (and records in
+    its sidecar's parameters): the case's options for the model, then the level's
+    (:func:`level_options`).
+
+    >>> declared_options("dipped_50kN", "fem", "fine")
+    {'group_span': 1.0, 'resolution': 6.0}
+    """
+    return _plan(case, model, level)[1]
 
 
 def scene_record(s: Scene) -> dict:
@@ -350,7 +407,7 @@ def _fig6_point(cr: float) -> Callable[[str, dict, str], dict]:
 FIG6_FEM_MAX_F_ND = {
     "stored": {10.0: 1.42, 1.0: 0.71, 0.3: 0.71},
     "full": dict.fromkeys((10.0, 1.0, 0.3), 5.63),
-}[FEM_COVERAGE]
+}
 
 
 #: Per reference model and case: the Fig. 6 bands (centre f_ND -> measured
@@ -365,24 +422,24 @@ FIG6_FEM_MAX_F_ND = {
 #: ``validation/test_reference.py`` carries the figure, so a converged FE run shows up as
 #: an unexpected pass. (The 0.63 band, 0.346 dB between resolutions 4 and 6, is
 #: converged: 6 and 8 differ by 0.081 dB.) With the "full" coverage (:data:`FEM_LEVELS`)
-#: none: in that band its three levels differ by 0.11 and 0.14 dB (issue 13 pilots).
+#: none: in that band its three levels differ by 0.11 and 0.14 dB (issue 13 pilots). The
+#: entry holds while the case is declared with the stored coverage (:func:`fem_coverage`).
 UNCONVERGED_BANDS: dict[str, dict[str, dict[float, float]]] = {
-    "stored": {"fem": {"fig6_cr10": {1.0: 0.632}}},
-    "full": {},
-}[FEM_COVERAGE]
+    "fem": {
+        case: by_band
+        for case, by_band in {"fig6_cr10": {1.0: 0.632}}.items()
+        if fem_coverage(case) == "stored"
+    }
+}
 
 
 #: Fig. 6 bands (by curvature ratio) the finite elements also compute at the "finer"
 #: level; only the f_ND points inside these bands (edges included) are computed at that
-#: level. "stored" (resolution 8): the bands where resolutions 4 and 6 differ most.
-#: "full": every band up to 2.5, where a finer point costs at most 2-3 min and 5 GB
-#: (issue 13 pilots); above, the fine level is checked against the coarse one.
-FIG6_FEM_FINER_BANDS: dict[float, tuple[float, ...]] = {
-    "stored": {10.0: (0.63, 1.0)},
-    "full": dict.fromkeys(
-        (10.0, 1.0, 0.3), tuple(round(float(c), 3) for c in bands.band_centres(0.1, 2.5))
-    ),
-}[FEM_COVERAGE]
+#: level: the bands where the coarse and fine levels differ most (the stored coverage:
+#: resolutions 4 and 6; the full coverage's pilots, :data:`FEM_LEVELS`: the notch band).
+#: Elsewhere the fine level is checked against the coarse one (``validation/
+#: test_reference.py``); a band found not converged there gets its finer points here.
+FIG6_FEM_FINER_BANDS: dict[float, tuple[float, ...]] = {10.0: (0.63, 1.0)}
 
 
 def _keys_in_bands(keys: tuple[str, ...], nominal) -> tuple[str, ...]:
@@ -398,23 +455,26 @@ def _keys_in_bands(keys: tuple[str, ...], nominal) -> tuple[str, ...]:
 
 
 def _fig6_case(cr: float) -> Case:
-    tag = f"{cr:g}".replace(".", "p")
+    name = f"fig6_cr{cr:g}".replace(".", "p")
+    coverage = fem_coverage(name)
+    f_max = FIG6_FEM_MAX_F_ND[coverage][cr]
     keys = tuple(repr(float(f)) for f in fig6_f_nd())
     finer = FIG6_FEM_FINER_BANDS.get(cr)
     return Case(
-        f"fig6_cr{tag}",
+        name,
         f"cosine at curvature ratio {cr:g}, delta0 = 40 um: q at "
         "constant load on crest and trough, H = (q_crest - q_trough)/(2A) "
         "(seed Fig. 6)",
         ("f_nd", "wavelength_m", "amplitude_m", "q_crest_m", "q_trough_m", "H"),
         keys,
         _fig6_point(cr),
-        {"scene": scene_record(S40), "curvature_ratio": cr, "fem_max_f_nd": FIG6_FEM_MAX_F_ND[cr]},
-        subsets={"fem": tuple(k for k in keys if float(k) <= FIG6_FEM_MAX_F_ND[cr])},
+        {"scene": scene_record(S40), "curvature_ratio": cr, "fem_max_f_nd": f_max},
+        subsets={"fem": tuple(k for k in keys if float(k) <= f_max)},
         # q of a few nm: the smooth solve on the same mesh cancels the discretisation's
         # smooth error, and the load balance must fix the approach to 0.01 nm
         model_options={"fem": {"smooth_offset": True, "load_rtol": 1e-7}},
         level_subsets={("fem", "finer"): _keys_in_bands(keys, finer)} if finer else {},
+        level_options=_fem_level_options(coverage),
         scene=S40,
     )
 
@@ -434,7 +494,7 @@ DIPPED_FEM_CHUNK = 5
 DIPPED_FEM = {
     "stored": {"keys": "cusp", "group_span": 1.0, "positions": "every a/4 with |x_c| <= 3a"},
     "full": {"keys": None, "group_span": 5.0, "positions": "every position"},
-}[FEM_COVERAGE]
+}
 
 
 def dipped_profile(scene: Scene) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -484,9 +544,12 @@ def _dipped_case(load: float) -> Case:
     _, _, positions = dipped_profile(scene)
     chunks = math.ceil(positions.size / DIPPED_CHUNK)
     n_fem = math.ceil(dipped_fem_positions(scene).size / DIPPED_FEM_CHUNK)
-    fem_keys = {"fem": tuple(f"cusp{i}" for i in range(n_fem))} if DIPPED_FEM["keys"] else {}
+    name = f"dipped_{load / 1e3:g}kN"
+    coverage = fem_coverage(name)
+    plan = DIPPED_FEM[coverage]
+    fem_keys = {"fem": tuple(f"cusp{i}" for i in range(n_fem))} if plan["keys"] else {}
     return Case(
-        f"dipped_{load / 1e3:g}kN",
+        name,
         f"dipped joint (Eq. 16, h = 3 mm, l = 0.5 m) at "
         f"constant load {load / 1e3:g} kN: equivalent roughness across the profile "
         "(seed Fig. 8)",
@@ -499,10 +562,11 @@ def _dipped_case(load: float) -> Case:
             "half_length_m": 0.5,
             "extent_m": DIPPED_EXTENT,
             "positions": int(positions.size),
-            "fem_positions": DIPPED_FEM["positions"],
+            "fem_positions": plan["positions"],
         },
         subsets=fem_keys,
-        model_options={"fem": {"group_span": DIPPED_FEM["group_span"]}},
+        model_options={"fem": {"group_span": plan["group_span"]}},
+        level_options=_fem_level_options(coverage),
         scene=scene,
     )
 
@@ -591,7 +655,10 @@ def _plan(case: str, model: str, level: str) -> tuple[Case, dict, tuple[str, ...
     if level not in levels:
         raise ValueError(f"unknown level {level!r} for {model}; choose from {sorted(levels)}")
     c = CASES[case]
-    options = {**c.model_options.get(model, {}), **levels[level]}
+    options = {
+        **c.model_options.get(model, {}),
+        **c.level_options.get((model, level), levels[level]),
+    }
     params = {"case": c.parameters, "model": model, "level": level, "options": options}
     return c, options, c.keys_for(model, level), file_stem(case, model, level), params
 

@@ -17,6 +17,7 @@ These functions are what the ``reference`` command runs (its ``check`` and
 
 from __future__ import annotations
 
+import json
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from pathlib import Path
@@ -196,6 +197,30 @@ class CheckResult:
         )
 
 
+def _option_mismatches(directory: Path, declared: Iterable[Entry]) -> list[str]:
+    """A problem for every declared file whose sidecar's model options differ from the
+    options the cases declare for its level (:func:`validation.cases.level_options`): a
+    file made at another level, or a declaration changed without regenerating it."""
+    problems = []
+    for e in declared:
+        path = directory / f"{e.stem}.json"
+        if not path.exists():
+            continue
+        try:
+            stored = json.loads(path.read_text()).get("parameters", {}).get("options")
+        except (json.JSONDecodeError, AttributeError):
+            continue  # reported by validation.store.check
+        wanted = cases.declared_options(e.case, e.model, e.level)
+        canon = lambda o: json.dumps(o, sort_keys=True, default=str)  # noqa: E731
+        if canon(stored) != canon(wanted):
+            problems.append(
+                f"{e.stem}: made with options {stored}, the case declares {wanted} for "
+                f"level {e.level}: regenerate it with 'contact-filters reference generate "
+                f"--case {e.case} --model {e.model} --level {e.level}'"
+            )
+    return problems
+
+
 def check(directory: Path = store.REFERENCE_DIR) -> CheckResult:
     """Check a reference folder against the manifest (module docstring).
 
@@ -223,6 +248,7 @@ def check(directory: Path = store.REFERENCE_DIR) -> CheckResult:
                 f"regenerate it with 'contact-filters reference generate --case {e.case} "
                 f"--model {e.model} --level {e.level}'"
             )
+    problems += _option_mismatches(directory, declared)
     known = {e.stem for e in declared}
     stems = sorted(
         {p.stem for p in directory.glob("*.json")} | {p.stem for p in directory.glob("*.csv")}

@@ -262,7 +262,7 @@ def _stored_rows(case: str, model: str, directory: Path) -> list[dict]:
     for row in compare.case_rows(case, directory=directory):
         if row["model"] != model:
             continue
-        opts = cases.LEVELS[model][row["level"]]
+        opts = cases.level_options(case, model, row["level"])
         label = ", ".join(f"{k} {v:g}" for k, v in opts.items()) or row["level"]
         rows.append(
             {

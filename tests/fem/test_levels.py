@@ -26,6 +26,9 @@ from fem._profile import shortest_wavelength
 from meshes.block import block_layout
 
 out = {"coverage": cases.FEM_COVERAGE, "unconverged": cases.UNCONVERGED_BANDS, "cases": {}}
+out["all_keys"] = {name: list(c.keys) for name, c in cases.CASES.items()}
+out["per_case"] = {name: cases.fem_coverage(name) for name in cases.CASES}
+out["options"] = {name: cases.level_options(name, "fem", "fine") for name in cases.CASES}
 for name, c in cases.CASES.items():
     out["cases"][name] = {
         level: sorted(set(c.keys) - set(c.keys_for("fem", level))) for level in cases.LEVELS["fem"]
@@ -35,7 +38,8 @@ s = cases.S40
 lam = 2 * s.semi_length / f
 x, r = analysis.cosine_profile(s, wavelength=lam, amplitude=1e-8)
 out["per_wavelength"] = {}
-for level, opts in cases.LEVELS["fem"].items():
+for level in cases.LEVELS["fem"]:
+    opts = cases.level_options("fig6_cr10", "fem", level)
     keep = ("resolution", "per_wavelength", "wave_depth", "growth")
     lay = block_layout(s, shortest_wavelength=shortest_wavelength(x, r),
                        **{k: v for k, v in opts.items() if k in keep})
@@ -68,11 +72,15 @@ def test_full_coverage_takes_every_point_of_every_case(full):
         for case, by in full["cases"].items()
     }
     assert not any(missing.values()), missing
-    assert full["unconverged"] == {}
-    # the finer level: every Fig. 6 key up to the 2.5 band's upper edge (2.82), none above
-    for case in ("fig6_cr10", "fig6_cr1", "fig6_cr0p3"):
-        left = [float(k) for k in full["cases"][case]["finer"]]
-        assert len(left) == 9 and min(left) > 2.818, (case, left)
+    assert full["unconverged"] == {"fem": {}}
+    assert set(full["per_case"].values()) == {"full"}
+    # the cases of issue 13 at the full levels; Hertz and Fig. 5 (every point stored) keep theirs
+    for case, o in full["options"].items():
+        assert (o.get("per_wavelength") == 8.0) == case.startswith(("fig6", "dipped")), (case, o)
+    # the finer level: at CR 10 the 8 keys of the 0.63 and 1.0 bands (edges 0.562-1.122),
+    # as in the stored coverage; not stored at CR 1 and 0.3 (cases.NOT_STORED)
+    kept = sorted(set(full["all_keys"]["fig6_cr10"]) - set(full["cases"]["fig6_cr10"]["finer"]))
+    assert len(kept) == 8 and 0.56 < float(kept[0]) and float(kept[-1]) < 1.13, kept
 
 
 def test_full_levels_resolve_the_shortest_fig6_wavelength(full):

@@ -98,6 +98,25 @@ def test_a_tampered_sidecar_in_a_subfolder_is_reported(refcopy):
     assert len(problems) == 1 and problems[0].startswith("fig2_random/summary: "), problems
 
 
+def test_a_file_made_at_other_options_is_reported(refcopy):
+    """A declared file whose sidecar records other options than its level declares (a
+    file of another level or coverage, or a declaration changed without regenerating)
+    shall be a problem naming the file, both option sets and the command, even when the
+    sidecar is sealed again (its checksums sound)."""
+    import json
+
+    path = refcopy / "fig6_cr10__fem__coarse.json"
+    meta = json.loads(path.read_text())
+    meta["parameters"]["options"]["resolution"] = 6.0  # the fine level's
+    path.write_bytes(store._sealed(meta))
+    assert store.check(["fig6_cr10__fem__coarse"], directory=refcopy) == []
+    problems = manifest.check(refcopy).problems
+    assert len(problems) == 1, problems
+    assert problems[0].startswith("fig6_cr10__fem__coarse: made with options {")
+    assert "'resolution': 6.0" in problems[0] and "'resolution': 4.0" in problems[0]
+    assert "--case fig6_cr10 --model fem --level coarse'" in problems[0]
+
+
 def test_plan_selects_declared_files_only():
     """The default generation plan shall be the manifest; a selection matching only
     undeclared combinations shall be refused with the reason."""

@@ -432,7 +432,8 @@ def pilot_point(case: str, index: int, level: str) -> dict:
 
     c = cases.CASES[case]
     key = c.keys[index]
-    options = {**c.model_options.get("fem", {}), **cases.LEVELS["fem"][level], "progress": False}
+    options = {**c.model_options.get("fem", {}), **cases.level_options(case, "fem", level)}
+    options["progress"] = False
     fem.statistics(**options)  # forget earlier runs
     row, wall, cpu = _timed(lambda: c.compute("fem", options, key))
     st = fem.statistics(**options)
