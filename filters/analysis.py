@@ -299,6 +299,7 @@ class ProfileRun:
     Attributes
     ----------
     model : str
+        Registered model name (:func:`filters.models.names`).
     positions : ndarray
         Wheel-centre positions x_c [m].
     equivalent_roughness : ndarray

@@ -92,6 +92,7 @@ class Claim:
     Attributes
     ----------
     id : str
+        Short unique key of the claim (used in tables and tests).
     section : str
         Seed section (and figure).
     claim : str

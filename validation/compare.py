@@ -300,6 +300,7 @@ class Gap:
     Attributes
     ----------
     case : str
+        Name of the case (a key of :data:`validation.cases.CASES`).
     reference : str
         The reference not used there ("model/level", the finite elements).
     reason : str

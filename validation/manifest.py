@@ -169,6 +169,7 @@ class CheckResult:
     Attributes
     ----------
     directory : Path
+        Directory of the manifest and the reference files checked.
     checked : int
         Sidecars verified.
     declared : int

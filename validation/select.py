@@ -41,6 +41,7 @@ class Recommendation:
     Attributes
     ----------
     model : str
+        Registered name of the recommended model.
     reason : str
         One sentence per decision: which bands mattered and each cheaper model's error.
     errors_dB : dict

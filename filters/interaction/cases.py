@@ -61,6 +61,7 @@ class CaseProfile:
     Attributes
     ----------
     name : str
+        Key of the case in :data:`CASES`.
     x : ndarray
         Grid [m].
     r : ndarray
@@ -70,6 +71,7 @@ class CaseProfile:
     load : float
         Static load [N].
     description : str
+        The case in words, for tables and plots.
     """
 
     name: str
