@@ -156,6 +156,30 @@ def add_scene_arguments(p: argparse.ArgumentParser, *, default_load: float | Non
     p.set_defaults(_default_load=default_load)
 
 
+def _shape_option(p, flag: str, kind: Callable | None, text: str, shapes: str) -> None:
+    """Add option ``flag`` of the generated ``--shape`` profiles ``shapes`` to parser ``p``.
+
+    ``kind`` is its argparse type (None: the text as given); ``text`` its help, to which
+    ``[--shape SHAPES]`` is added (``[--shape]`` when ``shapes`` is empty: every shape).
+    Unless given its value is None, and the shape's own default (named in ``text``) applies.
+    """
+    where = f"--shape {shapes}" if shapes else "--shape"
+    p.add_argument(flag, type=kind, help=f"{text} [{where}]")
+
+
+def _tolerance_option(p, option: str) -> None:
+    """Add ``--tolerance`` [dB], the accuracy that ``option auto`` must meet, to parser ``p``.
+
+    Unless given its value is None: :data:`DEFAULT_TOLERANCE_DB` applies.
+    """
+    p.add_argument(
+        "--tolerance",
+        type=positive("dB"),
+        metavar="DB",
+        help=f"accuracy [dB] > 0 that {option} auto must meet (default {DEFAULT_TOLERANCE_DB:g})",
+    )
+
+
 def scene_from_args(args: argparse.Namespace) -> Scene:
     """The :class:`Scene` of options added by :func:`add_scene_arguments`.
 
@@ -294,12 +318,10 @@ def register(
     src.add_argument("--shape", choices=["cosine", "dipped", "random"], help="a named shape")
     f.add_argument(
         "--distance-unit",
-        default=None,
         help="unit of the file's distance column (m, mm, um; default m) [--profile only]",
     )
     f.add_argument(
         "--displacement-unit",
-        default=None,
         help="unit of the file's roughness column (m, mm, um) [required with --profile]",
     )
     f.add_argument(
@@ -309,61 +331,47 @@ def register(
         "uniform file sampled coarser than the models need is refined by band-limited "
         "interpolation with or without it (a message says so) [--profile only]",
     )
-    f.add_argument(
-        "--wavelength",
-        type=positive("m"),
-        default=None,
-        help="cosine wavelength [m] > 0 (default 3a) [--shape cosine]",
+    _shape_option(
+        f, "--wavelength", positive("m"), "cosine wavelength [m] > 0 (default 3a)", "cosine"
     )
     amp = f.add_mutually_exclusive_group()
-    amp.add_argument(
-        "--amplitude",
-        type=positive("m"),
-        default=None,
-        help="cosine amplitude [m] > 0 (default 10e-6) [--shape cosine]",
+    _shape_option(
+        amp, "--amplitude", positive("m"), "cosine amplitude [m] > 0 (default 10e-6)", "cosine"
     )
-    amp.add_argument(
+    _shape_option(
+        amp,
         "--curvature-ratio",
-        type=positive(),
-        default=None,
-        help="cosine amplitude from a curvature ratio > 0 instead (README, Definitions) "
-        "[--shape cosine]",
+        positive(),
+        "cosine amplitude from a curvature ratio > 0 instead (README, Definitions)",
+        "cosine",
     )
-    f.add_argument(
-        "--depth",
-        type=positive("m"),
-        default=None,
-        help="dipped joint depth h [m] > 0 (default 3e-3) [--shape dipped]",
+    _shape_option(
+        f, "--depth", positive("m"), "dipped joint depth h [m] > 0 (default 3e-3)", "dipped"
     )
-    f.add_argument(
+    _shape_option(
+        f,
         "--half-length",
-        type=positive("m"),
-        default=None,
-        help="dipped joint half length l [m] > 0 (default 0.5) [--shape dipped]",
+        positive("m"),
+        "dipped joint half length l [m] > 0 (default 0.5)",
+        "dipped",
     )
-    f.add_argument(
+    _shape_option(
+        f,
         "--spectrum",
-        default=None,
-        help="random roughness spectrum name (filters.roughness.SPECTRA; default "
-        "wheel_cast_iron_block) [--shape random]",
+        None,
+        "random roughness spectrum name (filters.roughness.SPECTRA; default wheel_cast_iron_block)",
+        "random",
     )
-    f.add_argument(
-        "--seed",
-        type=integer(0),
-        default=None,
-        help="random seed >= 0 (default 1) [--shape random]",
-    )
-    f.add_argument(
+    _shape_option(f, "--seed", integer(0), "random seed >= 0 (default 1)", "random")
+    _shape_option(
+        f,
         "--length",
-        type=positive("m"),
-        default=None,
-        help="length of a generated profile [m] > 0 (default 1.2) [--shape cosine, random]",
+        positive("m"),
+        "length of a generated profile [m] > 0 (default 1.2)",
+        "cosine, random",
     )
-    f.add_argument(
-        "--dx",
-        type=positive("m"),
-        default=None,
-        help="sampling of a generated profile [m] > 0, at most a/10 [--shape]",
+    _shape_option(
+        f, "--dx", positive("m"), "sampling of a generated profile [m] > 0, at most a/10", ""
     )
     f.add_argument(
         "--models",
@@ -373,13 +381,7 @@ def register(
         "cheapest model whose mapped error on this profile meets --tolerance in every band "
         "with content (validation.select; the reason is printed)",
     )
-    f.add_argument(
-        "--tolerance",
-        type=positive("dB"),
-        default=None,
-        metavar="DB",
-        help=f"accuracy [dB] > 0 that --models auto must meet (default {DEFAULT_TOLERANCE_DB:g})",
-    )
+    _tolerance_option(f, "--models")
     f.add_argument(
         "--axis",
         choices=["wavelength", "frequency", "f_nd"],
@@ -389,14 +391,12 @@ def register(
     f.add_argument(
         "--speed",
         type=speed,
-        default=None,
         help="train speed for --axis frequency, with its unit (100km/h) or in m/s "
         "(default 100km/h; a bare number above 350 km/h is refused)",
     )
     f.add_argument(
         "--questions",
         choices=["both", "load", "approach"],
-        default=None,
         help="equivalent roughness at constant load, blocked force at the nominal approach, "
         "or both (default both; load only for --shape dipped, whose plateau r = h is not "
         "the undisturbed rail level the blocked force needs)",
@@ -794,7 +794,6 @@ def _add_measured(sub, plot, select) -> None:
     p.add_argument(
         "--lateral",
         type=real_list,
-        default=None,
         help="lateral position of each file or roughness column (comma list, wheel centre = "
         "0, increasing); required for more than one line unless the file's header names "
         "them (y=-8mm, ...)",
@@ -817,14 +816,12 @@ def _add_measured(sub, plot, select) -> None:
     p.add_argument(
         "--rail",
         nargs="+",
-        default=None,
         metavar="FILE",
         help="rail roughness line file(s) to combine with the wheel (same units, as FILE)",
     )
     p.add_argument(
         "--rail-lateral",
         type=real_list,
-        default=None,
         help="lateral positions of the --rail lines (as --lateral)",
     )
     add_scene_arguments(p, default_load=50e3)
@@ -836,18 +833,11 @@ def _add_measured(sub, plot, select) -> None:
         "or auto: the cheapest model whose mapped error meets --tolerance on every line "
         "(validation.select on each line; the reasons are printed)",
     )
-    p.add_argument(
-        "--tolerance",
-        type=positive("dB"),
-        default=None,
-        metavar="DB",
-        help=f"accuracy [dB] > 0 that --models auto must meet (default {DEFAULT_TOLERANCE_DB:g})",
-    )
+    _tolerance_option(p, "--models")
     v_ = p.add_mutually_exclusive_group()
     v_.add_argument(
         "--speed",
         type=speed,
-        default=None,
         help="train speed, with its unit (100km/h) or in m/s: bands centred in frequency "
         "f = V/wavelength instead of wavelength (the table keeps a wavelength column); a "
         "bare number above 350 km/h is refused",
@@ -855,13 +845,11 @@ def _add_measured(sub, plot, select) -> None:
     v_.add_argument(
         "--speed-kmh",
         type=positive("km/h"),
-        default=None,
         help="train speed [km/h] > 0 (kept for old scripts; same as --speed VALUEkm/h)",
     )
     p.add_argument(
         "--margin",
         type=positive("m"),
-        default=None,
         metavar="M",
         help="skip this length at each profile end [m] > 0 (default 4 a)",
     )
@@ -1164,13 +1152,7 @@ def _add_table(sub, plot, select) -> None:
         "whose mapped error on a realisation of the spectrum meets --tolerance for every "
         "(diameter, load) (validation.select; the reasons are printed)",
     )
-    p.add_argument(
-        "--tolerance",
-        type=positive("dB"),
-        default=None,
-        metavar="DB",
-        help=f"accuracy [dB] > 0 that --model auto must meet (default {DEFAULT_TOLERANCE_DB:g})",
-    )
+    _tolerance_option(p, "--model")
     p.add_argument(
         "--spectrum",
         choices=SPECTRA,
@@ -1192,7 +1174,6 @@ def _add_table(sub, plot, select) -> None:
     p.add_argument(
         "--length",
         type=quantity("length"),
-        default=None,
         metavar="L",
         help="period of each realisation, with its unit or in m (default: long enough for "
         "every band, 8.7 m; shorter is cheaper and leaves the long bands empty)",

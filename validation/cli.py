@@ -33,13 +33,10 @@ def register(subparsers) -> None:
     )
     ref_sub = ref.add_subparsers(dest="action", required=False, metavar="ACTION")
     gen = ref_sub.add_parser("generate", help="compute and store reference cases")
-    gen.add_argument(
-        "--case", action="append", default=None, help="case name (repeatable; default: every case)"
-    )
+    gen.add_argument("--case", action="append", help="case name (repeatable; default: every case)")
     gen.add_argument(
         "--model",
         action="append",
-        default=None,
         help="model name (repeatable; default: every model with declared stored files)",
     )
     gen.add_argument(
@@ -47,7 +44,6 @@ def register(subparsers) -> None:
         "--resolution",
         dest="level",
         action="append",
-        default=None,
         help="accuracy level, e.g. fine or coarse (repeatable; default: every declared level)",
     )
     gen.add_argument(
@@ -65,11 +61,9 @@ def register(subparsers) -> None:
         "a code change is refused otherwise)",
     )
     gen.add_argument("--no-progress", action="store_true", help="no progress bars")
-    gen.add_argument(
-        "--directory", type=Path, default=None, help="output folder (default validation/reference)"
-    )
+    gen.add_argument("--directory", type=Path, help="output folder (default validation/reference)")
     chk = ref_sub.add_parser("check", help="verify stored files (schema, checksum)")
-    chk.add_argument("--directory", type=Path, default=None)
+    chk.add_argument("--directory", type=Path)
     ref.add_argument("--check", action="store_true", help="same as 'reference check'")
     ref.set_defaults(_run=guarded(functools.partial(_cmd_reference, parser=ref)))
 

@@ -51,14 +51,12 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--speed",
         type=speed,
-        default=None,
         help="train speed, with its unit (100km/h) or in m/s (default: the case's; a bare "
         "number above 350 km/h is refused)",
     )
     p.add_argument(
         "--load",
         type=quantity("force"),
-        default=None,
         help="static wheel load [N] > 0, or with a unit (50kN) (default: the case's)",
     )
     p.add_argument(
@@ -73,7 +71,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         default="mattress",
         help="quasi-static filter applied to the roughness of a hertz run",
     )
-    p.add_argument("--duration", type=positive("s"), default=None, help="simulated time [s] > 0")
+    p.add_argument("--duration", type=positive("s"), help="simulated time [s] > 0")
     p.add_argument(
         "--sample-rate",
         type=in_range(SAMPLE_RATE_RANGE[0], SAMPLE_RATE_RANGE[1], "Hz"),

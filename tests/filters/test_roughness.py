@@ -315,23 +315,40 @@ def test_reader_bad_input(tmp_path):
         roughness.read_profile(path, distance_unit="mm", displacement_unit="um", decimal=";")
     with pytest.raises(TypeError, match="path must be"):
         roughness.read_profile(3, distance_unit="mm", displacement_unit="um")
-    empty = tmp_path / "e.txt"
-    empty.write_text("# nothing\nx y\n")
-    with pytest.raises(ValueError, match="no rows of numbers"):
-        roughness.read_profile(empty, distance_unit="mm", displacement_unit="um")
-    path.write_text("0 1\n1 nan\n2 3\n")
-    with pytest.raises(ValueError, match="line 2: non-finite value 'nan'"):
-        roughness.read_profile(path, distance_unit="mm", displacement_unit="um")
+
+
+#: (reader, file text, what the message must say): files the readers shall refuse.
+BAD_FILES = [
+    (roughness.read_profile, "# nothing\nx y\n", "no rows of numbers"),
+    (roughness.read_profile, "0 1\n1 nan\n2 3\n", "line 2: non-finite value 'nan'"),
     # a first data row holding nan is data (refused), not a header line to drop
-    path.write_text("x y\n0 NaN\n1 1\n2 3\n")
-    with pytest.raises(ValueError, match="line 2: non-finite value 'NaN'"):
-        roughness.read_profile(path, distance_unit="mm", displacement_unit="um")
-    path.write_text("0 -inf\n1 1\n2 3\n")
-    with pytest.raises(ValueError, match="line 1: non-finite value '-inf'"):
-        roughness.read_profile(path, distance_unit="mm", displacement_unit="um")
-    path.write_text("0 1\n1\n2 3\n")
-    with pytest.raises(ValueError, match="has 1 columns"):
-        roughness.read_profile(path, distance_unit="mm", displacement_unit="um")
+    (roughness.read_profile, "x y\n0 NaN\n1 1\n2 3\n", "line 2: non-finite value 'NaN'"),
+    (roughness.read_profile, "0 -inf\n1 1\n2 3\n", "line 1: non-finite value '-inf'"),
+    (roughness.read_profile, "0 1\n1\n2 3\n", "has 1 columns"),
+    # files of several lines: rows of different lengths, header positions out of order,
+    # implausible units
+    (
+        roughness.read_profile_lines,
+        "0 1 2\n1 1 2\n2 1\n",
+        "data row 3 has 2 columns, the first row 3",
+    ),
+    (roughness.read_profile_lines, "x 8 -8\n0 1 2\n1 -1 -2\n2 1 2\n", "not strictly increasing"),
+    (
+        roughness.read_profile_lines,
+        "0 1 2e-4\n1 -1 -2e-4\n2 1 2e-4\n",
+        "column 2: displacement_unit='um' gives an rms",
+    ),
+]
+
+
+@pytest.mark.parametrize(("read", "text", "expect"), BAD_FILES)
+def test_readers_refuse_bad_files(tmp_path, read, text, expect):
+    """Files without numbers, with non-finite values, ragged rows, header positions out of
+    order or implausible units shall raise ValueError naming the line or the problem."""
+    path = tmp_path / "p.txt"
+    path.write_text(text)
+    with pytest.raises(ValueError, match=expect):
+        read(path, distance_unit="mm", displacement_unit="um")
 
 
 def test_read_profiles(tmp_path):
@@ -471,18 +488,3 @@ def test_read_profile_lines_with_positions_in_the_header(tmp_path):
         assert_allclose(lat, y, rtol=1e-12, atol=1e-15, err_msg=head)
     p.write_text("distance;left;centre;right\n" + body)
     assert roughness.read_profile_lines(p, distance_unit="mm", displacement_unit="um")[2] is None
-
-
-def test_read_profile_lines_refuses_bad_files(tmp_path):
-    """Rows of different lengths, header positions out of order and implausible units
-    shall be refused naming the file."""
-    p = tmp_path / "l.txt"
-    p.write_text("0 1 2\n1 1 2\n2 1\n")
-    with pytest.raises(ValueError, match="data row 3 has 2 columns, the first row 3"):
-        roughness.read_profile_lines(p, distance_unit="mm", displacement_unit="um")
-    p.write_text("x 8 -8\n0 1 2\n1 -1 -2\n2 1 2\n")
-    with pytest.raises(ValueError, match="not strictly increasing"):
-        roughness.read_profile_lines(p, distance_unit="mm", displacement_unit="um")
-    p.write_text("0 1 2e-4\n1 -1 -2e-4\n2 1 2e-4\n")
-    with pytest.raises(ValueError, match="column 2: displacement_unit='um' gives an rms"):
-        roughness.read_profile_lines(p, distance_unit="mm", displacement_unit="um")
