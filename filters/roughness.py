@@ -239,7 +239,7 @@ def dipped_joint(
     Returns
     -------
     ndarray
-        r(x) [m], the shape of ``x``.
+        r(x) [m], the shape of ``x``: 0 at the joint, h on the level rail (|x - centre| >= l).
 
     References
     ----------

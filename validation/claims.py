@@ -134,10 +134,6 @@ def geometric_lift(x, *, wheel_radius: float, depth: float = 3e-3, half_length: 
 
 
 # --- Fig. 6 -------------------------------------------------------------------------------
-def _fig6(tag, model, directory):
-    return compare.fig6_comparison(tag, model, directory=directory)
-
-
 @_claim(
     "fig6_mattress",
     "5.1, Fig. 6; 6",
@@ -146,7 +142,7 @@ def _fig6(tag, model, directory):
     "within 3 dB in every band",
 )
 def _fig6_mattress(directory):
-    c = _fig6("10", "mattress", directory)
+    c = compare.fig6_comparison("10", "mattress", directory=directory)
     return Measured(
         c.max_error_dB,
         f"largest band error {c.max_error_dB:.2f} dB (RMS {c.rms_error_dB:.2f} dB) over "
@@ -164,7 +160,7 @@ def _fig6_mattress(directory):
     "within 4 dB in every band",
 )
 def _fig6_window(directory):
-    c = _fig6("10", "window", directory)
+    c = compare.fig6_comparison("10", "window", directory=directory)
     return Measured(
         c.max_error_dB,
         f"largest band error {c.max_error_dB:.2f} dB (RMS {c.rms_error_dB:.2f} dB)",
@@ -180,7 +176,7 @@ def _fig6_window(directory):
     "largest band error 7-13 dB",
 )
 def _fig6_remington(directory):
-    c = _fig6("10", "remington", directory)
+    c = compare.fig6_comparison("10", "remington", directory=directory)
     i = int(np.nanargmax(np.abs(c.error_dB)))
     return Measured(
         c.max_error_dB,
@@ -197,7 +193,7 @@ def _fig6_remington(directory):
     "mean band error above f_ND = 2 below -3 dB (CR 10)",
 )
 def _remington_high(directory):
-    c = _fig6("10", "remington", directory)
+    c = compare.fig6_comparison("10", "remington", directory=directory)
     high = c.centres > 2.0
     m = float(np.mean(c.error_dB[high]))
     return Measured(
@@ -216,8 +212,8 @@ def _remington_high(directory):
     "within the 3 dB of section 5.1 at curvature ratio 1 and 0.3 too",
 )
 def _mattress_wide_range(directory):
-    c1 = _fig6("1", "mattress", directory)
-    c03 = _fig6("0p3", "mattress", directory)
+    c1 = compare.fig6_comparison("1", "mattress", directory=directory)
+    c03 = compare.fig6_comparison("0p3", "mattress", directory=directory)
     ok = max(c1.max_error_dB, c03.max_error_dB) <= MATTRESS_DB
     why = ""
     if not ok:
@@ -226,6 +222,7 @@ def _mattress_wide_range(directory):
         j = compare._match(ref.points, m["f_nd"])
         dq = m["q_trough_m"] - ref.columns["q_trough_m"][j]
         k = int(np.nanargmin(dq))
+        w03 = compare.fig6_comparison("0p3", "window", directory=directory)
         why = (
             "at CR 0.3 the trough (radius 0.3 R) is narrower than the wheel: the wheel of "
             "the reference bridges it on the flanks, while the mattress's wheel of radius "
@@ -234,7 +231,7 @@ def _mattress_wide_range(directory):
             f"{1e6 * ref.columns['amplitude_m'][j[k]]:.0f} um), so |H| is too large by "
             f"{c03.max_error_dB:.2f} dB in the long-wavelength bands; the window, which "
             f"averages the whole nominal length, does the same "
-            f"({_fig6('0p3', 'window', directory).max_error_dB:.2f} dB)"
+            f"({w03.max_error_dB:.2f} dB)"
         )
     return Measured(
         c03.max_error_dB,
@@ -412,10 +409,6 @@ def _fig5_trough_above_plane(directory):
 _LOADS = (25, 50, 100)
 
 
-def _fig8(load, model, directory):
-    return compare.fig8_comparison(load, model, directory=directory)
-
-
 @_claim(
     "dipped_low",
     "5.2, Fig. 8",
@@ -426,7 +419,7 @@ def _fig8(load, model, directory):
 def _dipped_low(directory):
     worst, refs = [], set()
     for load in _LOADS:
-        c = _fig8(load, "mattress", directory)
+        c = compare.fig8_comparison(load, "mattress", directory=directory)
         worst.append(float(np.nanmax(np.abs(c.error_dB[c.centres < 0.95]))))
         refs.add(c.reference)
     return Measured(
@@ -449,7 +442,7 @@ def _dipped_low(directory):
 def _dipped_mid_high(directory):
     mids, highs, ok = [], [], True
     for load in _LOADS:
-        c = _fig8(load, "mattress", directory)
+        c = compare.fig8_comparison(load, "mattress", directory=directory)
         mid = (c.centres > 0.95) & (c.centres < 2.1)
         high = c.centres >= 1.95
         mids.append(float(np.nanmax(np.abs(c.error_dB[mid]))))
@@ -627,7 +620,7 @@ def _dipped_load_dependent(directory):
     "its band error on the dipped joint beyond 10 dB somewhere",
 )
 def _window_not_dipped(directory):
-    e = [_fig8(load, "window", directory) for load in _LOADS]
+    e = [compare.fig8_comparison(load, "window", directory=directory) for load in _LOADS]
     m = [c.max_error_dB for c in e]
     return Measured(
         min(m),

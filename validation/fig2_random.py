@@ -149,6 +149,23 @@ def _equivalent_roughness(model, scene, xe, re, y, pos, kw) -> np.ndarray:
     return mod.equivalent_roughness(scene, xe, re, positions=pos, lateral=y, **kw)
 
 
+def _filter_effect(xe, r, q, pos, speed, centres) -> np.ndarray:
+    """L_q - L_r [dB] per frequency band ``centres`` [Hz] at ``speed`` [m/s] of ``q`` at
+    ``pos`` on the periodic extension ``xe``, ``r`` (centre line): the periodic band
+    method, no dynamic-range floor (:func:`filters.bands.filter_effect`)."""
+    return bands.filter_effect(
+        xe,
+        r,
+        q,
+        positions=pos,
+        axis="frequency",
+        speed=speed,
+        centres=centres,
+        method="periodic",
+        dynamic_range=None,
+    )[1]
+
+
 def _options(model: str, alpha: float, boussinesq_resolution: float, **run) -> dict:
     """Options of ``model`` in the figure: the generator's ``alpha`` where the model takes
     it, ``boussinesq_resolution`` for a reference model, and the run options."""
@@ -259,17 +276,7 @@ def compute(
             t0 = time.perf_counter()
             q = _equivalent_roughness(name, scene, xe, re, y, pos, kw)
             timings[name] += time.perf_counter() - t0
-            _, eff = bands.filter_effect(
-                xe,
-                re[:, centre],
-                q,
-                positions=pos,
-                axis="frequency",
-                speed=speed,
-                centres=centres,
-                method="periodic",
-                dynamic_range=None,
-            )
+            eff = _filter_effect(xe, re[:, centre], q, pos, speed, centres)
             effect[name][i] = eff
             if progress:
                 print(
@@ -393,17 +400,7 @@ def compute_fem_bands(
         t0 = time.perf_counter()
         q = _equivalent_roughness(model, scene, xe, re, y, pos, kw)
         timings[name] = time.perf_counter() - t0
-        _, eff = bands.filter_effect(
-            xe,
-            re[:, centre],
-            q,
-            positions=pos,
-            axis="frequency",
-            speed=speed,
-            centres=centres,
-            method="periodic",
-            dynamic_range=None,
-        )
+        eff = _filter_effect(xe, re[:, centre], q, pos, speed, centres)
         effect[name] = eff[None, :]
         if progress:
             print(f"fem bands {name}: {timings[name]:.1f} s", flush=True)
