@@ -252,6 +252,18 @@ def _check_roughness(scene: Scene, r, options: str) -> None:
         raise OptionError(f"{options}: {exc}") from None
 
 
+def _command_parser(sub, name: str, help_: str, description: str, epilog: str):
+    """Add the sub-command ``name`` to ``sub``; its ``--help`` prints ``description`` and
+    ``epilog`` (the examples) with their line breaks as written."""
+    return sub.add_parser(
+        name,
+        help=help_,
+        description=description,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        epilog=epilog,
+    )
+
+
 def register(
     subparsers,
     *,
@@ -290,18 +302,18 @@ def register(
         ``table --model auto`` are refused.
     """
     fast = names(fast=True)
-    f = subparsers.add_parser(
+    f = _command_parser(
+        subparsers,
         "filter",
-        help="filter one roughness profile",
-        description=(
+        "filter one roughness profile",
+        (
             "Filter a roughness profile through contact models. Give a measured file "
             "(--profile, with its units) or a named shape (--shape). Writes "
             "<out>/profile_results.csv (x_c, q and F per model), <out>/filter_effect.csv "
             "(one-third-octave bands) and <out>/filter_effect.png, all at once when the "
             "command succeeds (nothing on an error)."
         ),
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-        epilog=(
+        (
             "Examples:\n"
             "  contact-filters filter --shape cosine --wavelength 0.0129 --amplitude 25e-6\n"
             "  contact-filters filter --profile trolley.csv --distance-unit mm "
@@ -760,28 +772,31 @@ def _progress(iterable, **kw):
     return tqdm(iterable, file=sys.stderr, leave=False, **kw)
 
 
+#: ``measured --help``: what the command does, and its examples (raw text, as wrapped here).
+_MEASURED_DESCRIPTION = """\
+Run the contact models on measured roughness lines (one file per lateral
+position, or one file with a roughness column per lateral position) and write
+one-third-octave levels, filter effects and a plot against the EN ISO 3095
+limit. Optionally combine with rail roughness. Files sampled coarser than the
+models need (1 mm trolley files) are refined by band-limited interpolation,
+with a message. When a model fails, the finished ones are written and the
+command exits non-zero naming it."""
+
+_MEASURED_EPILOG = """\
+Examples:
+  %(prog)s line_m8.txt line_0.txt line_p8.txt --lateral=-8,0,8 --lateral-unit mm \\
+      --distance-unit mm --displacement-unit um --speed 100km/h --out results/
+  %(prog)s lines.csv --distance-unit mm --displacement-unit um --out results/
+      (lines.csv: distance_mm;y=-8mm;y=0mm;y=8mm, one roughness column per line)"""
+
+
 def _add_measured(sub, plot, select) -> None:
-    p = sub.add_parser(
+    p = _command_parser(
+        sub,
         "measured",
-        help="measured roughness lines through every model (see measured --help)",
-        description=(
-            "Run the contact models on measured roughness lines (one file per lateral\n"
-            "position, or one file with a roughness column per lateral position) and write\n"
-            "one-third-octave levels, filter effects and a plot against the EN ISO 3095\n"
-            "limit. Optionally combine with rail roughness. Files sampled coarser than the\n"
-            "models need (1 mm trolley files) are refined by band-limited interpolation,\n"
-            "with a message. When a model fails, the finished ones are written and the\n"
-            "command exits non-zero naming it."
-        ),
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-        epilog=(
-            "Examples:\n"
-            "  %(prog)s line_m8.txt line_0.txt line_p8.txt --lateral=-8,0,8 "
-            "--lateral-unit mm \\\n"
-            "      --distance-unit mm --displacement-unit um --speed 100km/h --out results/\n"
-            "  %(prog)s lines.csv --distance-unit mm --displacement-unit um --out results/\n"
-            "      (lines.csv: distance_mm;y=-8mm;y=0mm;y=8mm, one roughness column per line)"
-        ),
+        "measured roughness lines through every model (see measured --help)",
+        _MEASURED_DESCRIPTION,
+        _MEASURED_EPILOG,
     )
     p.add_argument(
         "files",
@@ -1094,30 +1109,33 @@ def table_model(text: str) -> str:
     return name
 
 
+#: ``table --help``: what the command does, and its examples (raw text, as wrapped here).
+_TABLE_DESCRIPTION = """\
+The contact filter [dB] of a model per one-third-octave wavelength band of the
+CNOSSOS-EU / EN ISO 3095 list (2000 mm down to 0.8 mm, nominal labels), for
+every wheel diameter with every load, from averaged random realisations of a
+roughness spectrum (filters.table). Prints the plan with its time estimate,
+then writes <out>/contact_filter_table.csv (effect and spread between the
+realisations per band and (diameter, load); empty bands nan) and
+<out>/contact_filter_table.png."""
+
+_TABLE_EPILOG = """\
+Examples:
+  %(prog)s --wheel-diameter 920mm,840mm --load 50kN,100kN --model auto
+  %(prog)s --wheel-diameter 0.92 --load 75kN --rail-radius 300mm --model mattress --realisations 8
+Values take a unit (920mm, 0.92m, 50kN); bare numbers are metres and newtons."""
+
+
 def _add_table(sub, plot, select) -> None:
     from . import table
     from .roughness import SPECTRA
 
-    p = sub.add_parser(
+    p = _command_parser(
+        sub,
         "table",
-        help="contact-filter table per wavelength band (CNOSSOS-EU / EN ISO 3095 list)",
-        description=(
-            "The contact filter [dB] of a model per one-third-octave wavelength band of the\n"
-            "CNOSSOS-EU / EN ISO 3095 list (2000 mm down to 0.8 mm, nominal labels), for\n"
-            "every wheel diameter with every load, from averaged random realisations of a\n"
-            "roughness spectrum (filters.table). Prints the plan with its time estimate,\n"
-            "then writes <out>/contact_filter_table.csv (effect and spread between the\n"
-            "realisations per band and (diameter, load); empty bands nan) and\n"
-            "<out>/contact_filter_table.png."
-        ),
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-        epilog=(
-            "Examples:\n"
-            "  %(prog)s --wheel-diameter 920mm,840mm --load 50kN,100kN --model auto\n"
-            "  %(prog)s --wheel-diameter 0.92 --load 75kN --rail-radius 300mm --model mattress "
-            "--realisations 8\n"
-            "Values take a unit (920mm, 0.92m, 50kN); bare numbers are metres and newtons."
-        ),
+        "contact-filter table per wavelength band (CNOSSOS-EU / EN ISO 3095 list)",
+        _TABLE_DESCRIPTION,
+        _TABLE_EPILOG,
     )
     p.add_argument(
         "--wheel-diameter",
