@@ -156,6 +156,30 @@ def add_scene_arguments(p: argparse.ArgumentParser, *, default_load: float | Non
     p.set_defaults(_default_load=default_load)
 
 
+def _shape_option(p, flag: str, kind: Callable | None, text: str, shapes: str) -> None:
+    """Add option ``flag`` of the generated ``--shape`` profiles ``shapes`` to parser ``p``.
+
+    ``kind`` is its argparse type (None: the text as given); ``text`` its help, to which
+    ``[--shape SHAPES]`` is added (``[--shape]`` when ``shapes`` is empty: every shape).
+    Unless given its value is None, and the shape's own default (named in ``text``) applies.
+    """
+    where = f"--shape {shapes}" if shapes else "--shape"
+    p.add_argument(flag, type=kind, help=f"{text} [{where}]")
+
+
+def _tolerance_option(p, option: str) -> None:
+    """Add ``--tolerance`` [dB], the accuracy that ``option auto`` must meet, to parser ``p``.
+
+    Unless given its value is None: :data:`DEFAULT_TOLERANCE_DB` applies.
+    """
+    p.add_argument(
+        "--tolerance",
+        type=positive("dB"),
+        metavar="DB",
+        help=f"accuracy [dB] > 0 that {option} auto must meet (default {DEFAULT_TOLERANCE_DB:g})",
+    )
+
+
 def scene_from_args(args: argparse.Namespace) -> Scene:
     """The :class:`Scene` of options added by :func:`add_scene_arguments`.
 
@@ -228,6 +252,18 @@ def _check_roughness(scene: Scene, r, options: str) -> None:
         raise OptionError(f"{options}: {exc}") from None
 
 
+def _command_parser(sub, name: str, help_: str, description: str, epilog: str):
+    """Add the sub-command ``name`` to ``sub``; its ``--help`` prints ``description`` and
+    ``epilog`` (the examples) with their line breaks as written."""
+    return sub.add_parser(
+        name,
+        help=help_,
+        description=description,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        epilog=epilog,
+    )
+
+
 def register(
     subparsers,
     *,
@@ -266,18 +302,18 @@ def register(
         ``table --model auto`` are refused.
     """
     fast = names(fast=True)
-    f = subparsers.add_parser(
+    f = _command_parser(
+        subparsers,
         "filter",
-        help="filter one roughness profile",
-        description=(
+        "filter one roughness profile",
+        (
             "Filter a roughness profile through contact models. Give a measured file "
             "(--profile, with its units) or a named shape (--shape). Writes "
             "<out>/profile_results.csv (x_c, q and F per model), <out>/filter_effect.csv "
             "(one-third-octave bands) and <out>/filter_effect.png, all at once when the "
             "command succeeds (nothing on an error)."
         ),
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-        epilog=(
+        (
             "Examples:\n"
             "  contact-filters filter --shape cosine --wavelength 0.0129 --amplitude 25e-6\n"
             "  contact-filters filter --profile trolley.csv --distance-unit mm "
@@ -294,12 +330,10 @@ def register(
     src.add_argument("--shape", choices=["cosine", "dipped", "random"], help="a named shape")
     f.add_argument(
         "--distance-unit",
-        default=None,
         help="unit of the file's distance column (m, mm, um; default m) [--profile only]",
     )
     f.add_argument(
         "--displacement-unit",
-        default=None,
         help="unit of the file's roughness column (m, mm, um) [required with --profile]",
     )
     f.add_argument(
@@ -309,61 +343,47 @@ def register(
         "uniform file sampled coarser than the models need is refined by band-limited "
         "interpolation with or without it (a message says so) [--profile only]",
     )
-    f.add_argument(
-        "--wavelength",
-        type=positive("m"),
-        default=None,
-        help="cosine wavelength [m] > 0 (default 3a) [--shape cosine]",
+    _shape_option(
+        f, "--wavelength", positive("m"), "cosine wavelength [m] > 0 (default 3a)", "cosine"
     )
     amp = f.add_mutually_exclusive_group()
-    amp.add_argument(
-        "--amplitude",
-        type=positive("m"),
-        default=None,
-        help="cosine amplitude [m] > 0 (default 10e-6) [--shape cosine]",
+    _shape_option(
+        amp, "--amplitude", positive("m"), "cosine amplitude [m] > 0 (default 10e-6)", "cosine"
     )
-    amp.add_argument(
+    _shape_option(
+        amp,
         "--curvature-ratio",
-        type=positive(),
-        default=None,
-        help="cosine amplitude from a curvature ratio > 0 instead (README, Definitions) "
-        "[--shape cosine]",
+        positive(),
+        "cosine amplitude from a curvature ratio > 0 instead (README, Definitions)",
+        "cosine",
     )
-    f.add_argument(
-        "--depth",
-        type=positive("m"),
-        default=None,
-        help="dipped joint depth h [m] > 0 (default 3e-3) [--shape dipped]",
+    _shape_option(
+        f, "--depth", positive("m"), "dipped joint depth h [m] > 0 (default 3e-3)", "dipped"
     )
-    f.add_argument(
+    _shape_option(
+        f,
         "--half-length",
-        type=positive("m"),
-        default=None,
-        help="dipped joint half length l [m] > 0 (default 0.5) [--shape dipped]",
+        positive("m"),
+        "dipped joint half length l [m] > 0 (default 0.5)",
+        "dipped",
     )
-    f.add_argument(
+    _shape_option(
+        f,
         "--spectrum",
-        default=None,
-        help="random roughness spectrum name (filters.roughness.SPECTRA; default "
-        "wheel_cast_iron_block) [--shape random]",
+        None,
+        "random roughness spectrum name (filters.roughness.SPECTRA; default wheel_cast_iron_block)",
+        "random",
     )
-    f.add_argument(
-        "--seed",
-        type=integer(0),
-        default=None,
-        help="random seed >= 0 (default 1) [--shape random]",
-    )
-    f.add_argument(
+    _shape_option(f, "--seed", integer(0), "random seed >= 0 (default 1)", "random")
+    _shape_option(
+        f,
         "--length",
-        type=positive("m"),
-        default=None,
-        help="length of a generated profile [m] > 0 (default 1.2) [--shape cosine, random]",
+        positive("m"),
+        "length of a generated profile [m] > 0 (default 1.2)",
+        "cosine, random",
     )
-    f.add_argument(
-        "--dx",
-        type=positive("m"),
-        default=None,
-        help="sampling of a generated profile [m] > 0, at most a/10 [--shape]",
+    _shape_option(
+        f, "--dx", positive("m"), "sampling of a generated profile [m] > 0, at most a/10", ""
     )
     f.add_argument(
         "--models",
@@ -373,13 +393,7 @@ def register(
         "cheapest model whose mapped error on this profile meets --tolerance in every band "
         "with content (validation.select; the reason is printed)",
     )
-    f.add_argument(
-        "--tolerance",
-        type=positive("dB"),
-        default=None,
-        metavar="DB",
-        help=f"accuracy [dB] > 0 that --models auto must meet (default {DEFAULT_TOLERANCE_DB:g})",
-    )
+    _tolerance_option(f, "--models")
     f.add_argument(
         "--axis",
         choices=["wavelength", "frequency", "f_nd"],
@@ -389,14 +403,12 @@ def register(
     f.add_argument(
         "--speed",
         type=speed,
-        default=None,
         help="train speed for --axis frequency, with its unit (100km/h) or in m/s "
         "(default 100km/h; a bare number above 350 km/h is refused)",
     )
     f.add_argument(
         "--questions",
         choices=["both", "load", "approach"],
-        default=None,
         help="equivalent roughness at constant load, blocked force at the nominal approach, "
         "or both (default both; load only for --shape dipped, whose plateau r = h is not "
         "the undisturbed rail level the blocked force needs)",
@@ -760,28 +772,31 @@ def _progress(iterable, **kw):
     return tqdm(iterable, file=sys.stderr, leave=False, **kw)
 
 
+#: ``measured --help``: what the command does, and its examples (raw text, as wrapped here).
+_MEASURED_DESCRIPTION = """\
+Run the contact models on measured roughness lines (one file per lateral
+position, or one file with a roughness column per lateral position) and write
+one-third-octave levels, filter effects and a plot against the EN ISO 3095
+limit. Optionally combine with rail roughness. Files sampled coarser than the
+models need (1 mm trolley files) are refined by band-limited interpolation,
+with a message. When a model fails, the finished ones are written and the
+command exits non-zero naming it."""
+
+_MEASURED_EPILOG = """\
+Examples:
+  %(prog)s line_m8.txt line_0.txt line_p8.txt --lateral=-8,0,8 --lateral-unit mm \\
+      --distance-unit mm --displacement-unit um --speed 100km/h --out results/
+  %(prog)s lines.csv --distance-unit mm --displacement-unit um --out results/
+      (lines.csv: distance_mm;y=-8mm;y=0mm;y=8mm, one roughness column per line)"""
+
+
 def _add_measured(sub, plot, select) -> None:
-    p = sub.add_parser(
+    p = _command_parser(
+        sub,
         "measured",
-        help="measured roughness lines through every model (see measured --help)",
-        description=(
-            "Run the contact models on measured roughness lines (one file per lateral\n"
-            "position, or one file with a roughness column per lateral position) and write\n"
-            "one-third-octave levels, filter effects and a plot against the EN ISO 3095\n"
-            "limit. Optionally combine with rail roughness. Files sampled coarser than the\n"
-            "models need (1 mm trolley files) are refined by band-limited interpolation,\n"
-            "with a message. When a model fails, the finished ones are written and the\n"
-            "command exits non-zero naming it."
-        ),
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-        epilog=(
-            "Examples:\n"
-            "  %(prog)s line_m8.txt line_0.txt line_p8.txt --lateral=-8,0,8 "
-            "--lateral-unit mm \\\n"
-            "      --distance-unit mm --displacement-unit um --speed 100km/h --out results/\n"
-            "  %(prog)s lines.csv --distance-unit mm --displacement-unit um --out results/\n"
-            "      (lines.csv: distance_mm;y=-8mm;y=0mm;y=8mm, one roughness column per line)"
-        ),
+        "measured roughness lines through every model (see measured --help)",
+        _MEASURED_DESCRIPTION,
+        _MEASURED_EPILOG,
     )
     p.add_argument(
         "files",
@@ -794,7 +809,6 @@ def _add_measured(sub, plot, select) -> None:
     p.add_argument(
         "--lateral",
         type=real_list,
-        default=None,
         help="lateral position of each file or roughness column (comma list, wheel centre = "
         "0, increasing); required for more than one line unless the file's header names "
         "them (y=-8mm, ...)",
@@ -817,14 +831,12 @@ def _add_measured(sub, plot, select) -> None:
     p.add_argument(
         "--rail",
         nargs="+",
-        default=None,
         metavar="FILE",
         help="rail roughness line file(s) to combine with the wheel (same units, as FILE)",
     )
     p.add_argument(
         "--rail-lateral",
         type=real_list,
-        default=None,
         help="lateral positions of the --rail lines (as --lateral)",
     )
     add_scene_arguments(p, default_load=50e3)
@@ -836,18 +848,11 @@ def _add_measured(sub, plot, select) -> None:
         "or auto: the cheapest model whose mapped error meets --tolerance on every line "
         "(validation.select on each line; the reasons are printed)",
     )
-    p.add_argument(
-        "--tolerance",
-        type=positive("dB"),
-        default=None,
-        metavar="DB",
-        help=f"accuracy [dB] > 0 that --models auto must meet (default {DEFAULT_TOLERANCE_DB:g})",
-    )
+    _tolerance_option(p, "--models")
     v_ = p.add_mutually_exclusive_group()
     v_.add_argument(
         "--speed",
         type=speed,
-        default=None,
         help="train speed, with its unit (100km/h) or in m/s: bands centred in frequency "
         "f = V/wavelength instead of wavelength (the table keeps a wavelength column); a "
         "bare number above 350 km/h is refused",
@@ -855,13 +860,11 @@ def _add_measured(sub, plot, select) -> None:
     v_.add_argument(
         "--speed-kmh",
         type=positive("km/h"),
-        default=None,
         help="train speed [km/h] > 0 (kept for old scripts; same as --speed VALUEkm/h)",
     )
     p.add_argument(
         "--margin",
         type=positive("m"),
-        default=None,
         metavar="M",
         help="skip this length at each profile end [m] > 0 (default 4 a)",
     )
@@ -1106,30 +1109,33 @@ def table_model(text: str) -> str:
     return name
 
 
+#: ``table --help``: what the command does, and its examples (raw text, as wrapped here).
+_TABLE_DESCRIPTION = """\
+The contact filter [dB] of a model per one-third-octave wavelength band of the
+CNOSSOS-EU / EN ISO 3095 list (2000 mm down to 0.8 mm, nominal labels), for
+every wheel diameter with every load, from averaged random realisations of a
+roughness spectrum (filters.table). Prints the plan with its time estimate,
+then writes <out>/contact_filter_table.csv (effect and spread between the
+realisations per band and (diameter, load); empty bands nan) and
+<out>/contact_filter_table.png."""
+
+_TABLE_EPILOG = """\
+Examples:
+  %(prog)s --wheel-diameter 920mm,840mm --load 50kN,100kN --model auto
+  %(prog)s --wheel-diameter 0.92 --load 75kN --rail-radius 300mm --model mattress --realisations 8
+Values take a unit (920mm, 0.92m, 50kN); bare numbers are metres and newtons."""
+
+
 def _add_table(sub, plot, select) -> None:
     from . import table
     from .roughness import SPECTRA
 
-    p = sub.add_parser(
+    p = _command_parser(
+        sub,
         "table",
-        help="contact-filter table per wavelength band (CNOSSOS-EU / EN ISO 3095 list)",
-        description=(
-            "The contact filter [dB] of a model per one-third-octave wavelength band of the\n"
-            "CNOSSOS-EU / EN ISO 3095 list (2000 mm down to 0.8 mm, nominal labels), for\n"
-            "every wheel diameter with every load, from averaged random realisations of a\n"
-            "roughness spectrum (filters.table). Prints the plan with its time estimate,\n"
-            "then writes <out>/contact_filter_table.csv (effect and spread between the\n"
-            "realisations per band and (diameter, load); empty bands nan) and\n"
-            "<out>/contact_filter_table.png."
-        ),
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-        epilog=(
-            "Examples:\n"
-            "  %(prog)s --wheel-diameter 920mm,840mm --load 50kN,100kN --model auto\n"
-            "  %(prog)s --wheel-diameter 0.92 --load 75kN --rail-radius 300mm --model mattress "
-            "--realisations 8\n"
-            "Values take a unit (920mm, 0.92m, 50kN); bare numbers are metres and newtons."
-        ),
+        "contact-filter table per wavelength band (CNOSSOS-EU / EN ISO 3095 list)",
+        _TABLE_DESCRIPTION,
+        _TABLE_EPILOG,
     )
     p.add_argument(
         "--wheel-diameter",
@@ -1164,13 +1170,7 @@ def _add_table(sub, plot, select) -> None:
         "whose mapped error on a realisation of the spectrum meets --tolerance for every "
         "(diameter, load) (validation.select; the reasons are printed)",
     )
-    p.add_argument(
-        "--tolerance",
-        type=positive("dB"),
-        default=None,
-        metavar="DB",
-        help=f"accuracy [dB] > 0 that --model auto must meet (default {DEFAULT_TOLERANCE_DB:g})",
-    )
+    _tolerance_option(p, "--model")
     p.add_argument(
         "--spectrum",
         choices=SPECTRA,
@@ -1192,7 +1192,6 @@ def _add_table(sub, plot, select) -> None:
     p.add_argument(
         "--length",
         type=quantity("length"),
-        default=None,
         metavar="L",
         help="period of each realisation, with its unit or in m (default: long enough for "
         "every band, 8.7 m; shorter is cheaper and leaves the long bands empty)",
