@@ -47,7 +47,20 @@ def _folder(tmp_path, name):
 
 
 @pytest.fixture
-def partial_ref(tmp_path):
+def stored_coverage(monkeypatch):
+    """fig6_cr10 declared with the stored (partial) finite-element coverage, as CR 1 and
+    0.3 still are: the FE to f_ND = 1.41 (the 0.1-1.25 bands), the 1.0 band declared
+    unconverged by 0.632 dB (validation/cases.py). The tests below build their own
+    reference folders from it, so they keep testing a partial FE coverage and a declared
+    gap whatever the stored coverage of CR 10."""
+    monkeypatch.setattr(cases, "FULL_FEM_CASES", frozenset())
+    monkeypatch.setitem(cases.CASES, "fig6_cr10", cases._fig6_case(10.0))
+    monkeypatch.setattr(cases, "UNCONVERGED_BANDS", {"fem": {"fig6_cr10": {1.0: 0.632}}})
+    assert len(cases.CASES["fig6_cr10"].keys_for("fem")) == 37
+
+
+@pytest.fixture
+def partial_ref(tmp_path, stored_coverage):
     """The fast models' stored files; the window's posing as a complete Boussinesq
     reference; the mattress's, restricted to the finite-element points, as the FE."""
     d = _folder(tmp_path, "partial")
@@ -63,7 +76,7 @@ def partial_ref(tmp_path):
 
 
 @pytest.fixture
-def fuller_ref(tmp_path):
+def fuller_ref(tmp_path, stored_coverage):
     """As ``partial_ref`` but the FE stand-in covers every key of fig6_cr10 and every
     position of dipped_50kN (the coverage the FE generation is extending to)."""
     d = _folder(tmp_path, "fuller")
@@ -208,7 +221,7 @@ def test_fem_finer_level_takes_the_f_nd_of_its_two_bands():
     want = 10.0 ** (np.r_[np.arange(-0.25, -0.149, 1 / 30), np.arange(-0.05, 0.051, 1 / 30)])
     assert_allclose(got, want, rtol=1e-9)
     assert c.partial_level("fem", "finer") and not c.partial_level("fem", "fine")
-    assert len(c.keys_for("fem", "fine")) == len(c.keys_for("fem")) == 37
+    assert len(c.keys_for("fem", "fine")) == len(c.keys_for("fem")) == 55  # the full coverage
 
 
 def test_speed_accuracy_rows_against_the_composite_reference(partial_ref):

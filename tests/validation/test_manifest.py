@@ -105,16 +105,16 @@ def test_a_file_made_at_other_options_is_reported(refcopy):
     sidecar is sealed again (its checksums sound)."""
     import json
 
-    path = refcopy / "fig6_cr10__fem__coarse.json"
+    path = refcopy / "fig6_cr1__fem__coarse.json"
     meta = json.loads(path.read_text())
     meta["parameters"]["options"]["resolution"] = 6.0  # the fine level's
     path.write_bytes(store._sealed(meta))
-    assert store.check(["fig6_cr10__fem__coarse"], directory=refcopy) == []
+    assert store.check(["fig6_cr1__fem__coarse"], directory=refcopy) == []
     problems = manifest.check(refcopy).problems
     assert len(problems) == 1, problems
-    assert problems[0].startswith("fig6_cr10__fem__coarse: made with options {")
+    assert problems[0].startswith("fig6_cr1__fem__coarse: made with options {")
     assert "'resolution': 6.0" in problems[0] and "'resolution': 4.0" in problems[0]
-    assert "--case fig6_cr10 --model fem --level coarse'" in problems[0]
+    assert "--case fig6_cr1 --model fem --level coarse'" in problems[0]
 
 
 def test_plan_selects_declared_files_only():
@@ -168,7 +168,6 @@ def test_pytest_validation_fails_on_a_deleted_file(refcopy):
         "test_declared_files_are_present_and_sound",
         "test_reference_converged[fem-fig6_cr10-finer]",
         "test_boussinesq_agrees_with_the_finite_elements[fig6_cr10]",
-        "test_fem_converged_in_its_hardest_bands[fem-fig6_cr10-1.0]",
     } <= failed, run.stdout[-3000:]
     assert f"{DELETED}: declared stored but .csv and .json missing" in run.stdout
 

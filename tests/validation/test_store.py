@@ -163,7 +163,7 @@ def test_a_changed_digit_in_a_sidecar_is_caught(tmp_path):
     stored files of the project as they are shall pass."""
     stem = "fig6_cr10__fem__fine"
     for edit in (
-        ('"resolution": 6.0', '"resolution": 6.5'),
+        ('"resolution": 8.0', '"resolution": 8.5'),
         ('"load_N": 26397.05', '"load_N": 26397.06'),
     ):
         for suffix in (".csv", ".json"):
