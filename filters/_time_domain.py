@@ -20,9 +20,12 @@ compiled function of the fixed signature :data:`LAW_SIGNATURE`,
     kernel(xc, delta, grid, params, work) -> (F, edge)
 
 with ``xc`` [m] measured from the first sample of ``grid`` (samples spaced ``dx``),
-``params`` the law's float64 constants, ``work`` a scratch array of at least
-``work_size`` floats, and ``edge`` = 1 when the contact reached the end of the law's
-window (the time stepping then raises :class:`filters.errors.ContactEdgeError`). The
+``params`` the law's float64 constants, ``work`` the law's array of ``work_size``
+floats (zeroed at the start of a run and kept from one evaluation to the next, so that
+a law may keep its warm start there; a law that only needs scratch space ignores what
+it holds), and ``edge`` the law's flag: bit 1 when the contact reached the end of the
+law's window (the time stepping then raises :class:`filters.errors.ContactEdgeError`),
+bit 2 when the law found no solution (:class:`filters.errors.ConvergenceError`). The
 signature is fixed so that one compiled (and cached) stepper serves every law.
 
 References
@@ -88,7 +91,7 @@ class TimeDomainLaw:
     def force(self, xc: float, delta: float, work: np.ndarray | None = None) -> float:
         """F [N] at wheel-centre ``xc`` [m] from the grid start and approach ``delta`` [m]."""
         if work is None:
-            work = np.empty(self.work_size)
+            work = np.zeros(self.work_size)
         return self.kernel(xc, delta, self.grid, self.params, work)[0]
 
 

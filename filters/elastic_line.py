@@ -148,6 +148,8 @@ __all__ = [
     "equivalent_roughness",
     "blocked_force",
     "TimeDomainContact",
+    "time_domain_law",
+    "DEFAULT_FORCE_TOL",
 ]
 
 #: Strips per Hertz semi-length N (h = a / (N + 1/2)).
@@ -169,6 +171,8 @@ DS = 0.05
 DS_SELF = 0.025
 #: Gauss-Legendre nodes per panel of the quadrature of Eq. (6).
 _NG = 16
+#: Force check of the time-domain law relative to P0 (:func:`time_domain_law`).
+DEFAULT_FORCE_TOL = 1e-5
 
 
 @dataclass(frozen=True)
@@ -1236,3 +1240,122 @@ class TimeDomainContact:
                 reason="force_at",
             )
         return float(f)
+
+
+def time_domain_law(
+    scene: Scene,
+    x,
+    r,
+    *,
+    half_window: float,
+    resolution: float = DEFAULT_RESOLUTION,
+    force_tol: float = DEFAULT_FORCE_TOL,
+    tol: float = 1e-8,
+    max_iter: int = 60,
+):
+    """The elastic line as a time-domain contact law (:mod:`filters._time_domain`).
+
+    The model of the module docstring solved at imposed approach at every force
+    evaluation of the time stepping, from the raw roughness under the wheel: strips of
+    length h = a0 / (N + 1/2) at fixed offsets (j - J) h, |j| <= J = ceil(a' / h), from the
+    wheel centre (so they move with the wheel; r linearly interpolated at their
+    centres), F = h sum w (:func:`filters._elastic_line_law.elastic_line_force`: each
+    evaluation continues from the previous one's solution by a linear predictor and
+    simplified Newton corrections on a kept factorisation, with cached influence
+    coefficients, checked to ``force_tol`` P0, and falls back to the exact solver).
+
+    Parameters
+    ----------
+    scene : Scene
+        Wheel/rail scene (P0 sets a0, h and the Hertz width constant; R, R_t, E').
+    x : array_like
+        Uniform ascending grid [m], at least 20 samples per contact length 2a.
+    r : array_like
+        Roughness on ``x`` [m], 1-D, positive for an asperity.
+    half_window : float
+        Reach a' of the strips either side of the wheel centre [m], >= 1.05 a0 (the
+        interaction passes its ``window`` times a0); the caller keeps the wheel at least
+        a' inside the grid.
+    resolution : float, default 8.0
+        Strips per nominal semi-length N, 4 to 128 (not raised: the time-domain
+        contact grows and shrinks with the dynamic load).
+    force_tol : float, default 1e-5
+        Force check of each evaluation relative to P0, 1e-9 to 1e-2: an evaluation is
+        accepted when its last correction changed the force by at most ``force_tol`` P0.
+    tol, max_iter
+        Residual tolerance relative to delta0 and Newton iterations of the exact solver
+        it falls back to (as :class:`Options`).
+
+    Returns
+    -------
+    filters._time_domain.TimeDomainLaw
+        Its ``edge`` flag is set when the contact reaches the end of the strips, bit 2
+        when no solution was found.
+
+    References
+    ----------
+    Module docstring; :mod:`filters._elastic_line_law` (the scheme and its check).
+
+    Examples
+    --------
+    On a smooth rail the nominal approach carries the Hertz load (within the 0.04 / N^2
+    of the discretisation) at every position:
+
+    >>> import numpy as np
+    >>> s = Scene(load=25e3)
+    >>> x = np.arange(2000) * 2e-4
+    >>> law = time_domain_law(s, x, np.zeros(x.size), half_window=4 * s.semi_length)
+    >>> work = np.zeros(law.work_size)
+    >>> f = [law.force(xc, s.approach, work) for xc in (0.1, 0.1001, 0.1002)]
+    >>> bool(np.ptp(f) < 1e-6 * s.load), round(f[0] / s.load, 3)
+    (True, 1.001)
+    """
+    from . import _elastic_line_law as law
+    from ._time_domain import TimeDomainLaw
+
+    scene = v.scene(scene)
+    x, r, dx = v.profile(x, r)
+    v.roughness_scale(scene, r)
+    v.sampling(dx, scene.semi_length)
+    half_window = v.positive("half_window", half_window)
+    a0 = scene.semi_length
+    if half_window < 1.05 * a0:
+        raise ValueError(
+            f"half_window must be >= 1.05 a0 = {1.05 * a0:.4g} m (the strips must cover the "
+            f"contact), got {half_window!r}"
+        )
+    opts = Options(resolution=resolution, tol=tol, max_iter=max_iter)
+    force_tol = v.in_range("force_tol", force_tol, 1e-9, 1e-2, closed=True)
+    par = parameters(scene, resolution=opts.resolution)
+    h = par.strip_length
+    half = int(math.ceil(half_window / h - 1e-9))
+    n = 2 * half + 1
+    # widths up to four nominal half-widths (the contact of 64 P0) before a failure
+    _TABLES.ensure(n, 4.0 * scene.semi_width / h)
+    tab, tabz, selft, grid = _kernel_tables()
+    off = law.layout(n)
+    head = np.zeros(law.HEADER)
+    head[law.P_DX], head[law.P_J], head[law.P_N] = dx, half, n
+    head[law.P_GEO : law.P_GEO + 7] = _geometry(scene, par)
+    head[law.P_GRID : law.P_GRID + 5] = grid
+    head[law.P_TOL], head[law.P_MAXIT] = opts.tol, opts.max_iter
+    head[law.P_FTOL] = force_tol * scene.load
+    o = law.HEADER + off.size
+    head[law.P_TAB : law.P_TAB + 4] = (o, *tab.shape)
+    o += tab.size
+    head[law.P_TABZ : law.P_TABZ + 3] = (o, *tabz.shape)
+    o += tabz.size
+    head[law.P_SELF : law.P_SELF + 2] = (o, selft.size)
+    params = np.concatenate([head, off.astype(float), tab.ravel(), tabz.ravel(), selft])
+    rr = np.ascontiguousarray(r, dtype=float).copy()
+    return TimeDomainLaw(
+        name="elastic_line",
+        kernel=law.elastic_line_force,
+        grid=rr,
+        params=params,
+        grid_start=float(x[0]),
+        dx=dx,
+        work_size=int(off[-1]),
+        input_position=x,
+        input_roughness=rr,
+    )

@@ -202,7 +202,15 @@ for _entry in (
         "boussinesq", "filters.boussinesq", "Boussinesq", False, "several", True, False, 0.02
     ),
     ModelInfo(
-        "elastic_line", "filters.elastic_line", "elastic line", True, "one", False, False, 1e-4
+        "elastic_line",
+        "filters.elastic_line",
+        "elastic line",
+        True,
+        "one",
+        False,
+        False,
+        1e-4,
+        True,
     ),
 ):
     register(_entry)
@@ -243,7 +251,7 @@ def names(
     >>> names(lines="one")
     ('window', 'mattress', 'remington', 'elastic_line')
     >>> names(time_domain=True)
-    ('window', 'mattress')
+    ('window', 'mattress', 'elastic_line')
     """
     sel = [
         m

@@ -5,7 +5,8 @@ mass) on a rail (fourth-order state space fitted to the point receptance of a
 Timoshenko beam on a pad-sleeper-ballast support) rolls over roughness; the contact
 force comes from the Hertz spring fed with quasi-statically filtered roughness (run
 (a)), or from the 2-D mattress evaluated at every step on the raw roughness (run (b)),
-both with loss of contact.
+or from another model tagged ``time_domain`` there (the window, the elastic line), all
+with loss of contact.
 
 Modules: :mod:`.track` (beam receptance and its fit), :mod:`.vehicle` (wheel),
 :mod:`.contact` (the contact laws, looked up by name in the models' modules),

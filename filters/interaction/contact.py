@@ -15,7 +15,9 @@ every registered model tagged ``time_domain`` (:func:`filters.models.names`)
     That model evaluated at every force evaluation from the raw roughness under the
     wheel (``time_domain_law`` of its module): ``"mattress"`` is the seed's run (b)
     (:func:`filters.mattress.time_domain_law`), ``"window"`` the variant (c)
-    (:func:`filters.window.time_domain_law`).
+    (:func:`filters.window.time_domain_law`), ``"elastic_line"`` the elastic line model
+    solved at imposed approach at every evaluation
+    (:func:`filters.elastic_line.time_domain_law`).
 
 The prefilters of a Hertz run are the same models, so that the runs (a) and (b) of the
 seed's Fig. 9 compare one contact model quasi-statically and in the loop.
@@ -58,7 +60,7 @@ def contacts() -> tuple[str, ...]:
     Examples
     --------
     >>> contacts()
-    ('hertz', 'window', 'mattress')
+    ('hertz', 'window', 'mattress', 'elastic_line')
     """
     return ("hertz", *names(time_domain=True))
 

@@ -133,22 +133,26 @@ def _store(out, col, f, y, ur, delta):
 
 
 # The law is called here, in the functions that receive it: passing a first-class
-# function on to a helper costs about 0.1 us per call.
+# function on to a helper costs about 0.1 us per call. ``work`` is the law's array
+# (zeroed at the start of the run, kept from one evaluation to the next: a law may keep
+# its warm start there, :mod:`filters._time_domain`); the law's flag counts as an edge
+# (bit 1: the contact reached the end of the law's window) or a failure (bit 2: the law
+# found no solution).
 @njit(
-    types.Tuple((_I8, _F8))(_A1, _F8, _I8, _F8, _A1, _A2, LAW_TYPE, _A1, _A1, _I8, _A2, _I8),
+    types.Tuple((_I8, _I8, _F8))(_A1, _F8, _I8, _F8, _A1, _A2, LAW_TYPE, _A1, _A1, _A1, _A2, _I8),
     cache=True,
 )
-def _run(y, t0, n_steps, dt, p, modes, law, grid, lp, nwork, out, offset):
+def _run(y, t0, n_steps, dt, p, modes, law, grid, lp, work, out, offset):
     """Advance ``y`` by ``n_steps`` RK4 steps from t0; fill out[:, offset + i] at t_i.
 
-    ``law(xc, delta, grid, lp, work)`` is the contact law (:mod:`filters._time_domain`),
-    ``nwork`` its scratch size. Returns (edge count, t).
+    ``law(xc, delta, grid, lp, work)`` is the contact law (:mod:`filters._time_domain`).
+    Returns (edge count, failure count, t).
     """
     n = y.size
     k = np.empty((4, n))  # the stage slopes k1 .. k4
     tmp = np.empty(n)
-    work = np.empty(nwork)
     edges = 0
+    fails = 0
     t = t0
     for i in range(n_steps):
         # stage s at t + c_s dt from y + c_s dt k_(s-1), c = (0, 1/2, 1/2, 1)
@@ -166,33 +170,38 @@ def _run(y, t0, n_steps, dt, p, modes, law, grid, lp, nwork, out, offset):
             _derivatives(tmp, k[s], p, modes, f)
             if s == 0:
                 _store(out, offset + i, f, y, ur, delta)
-            edges += flag
+            edges += flag & 1
+            fails += (flag >> 1) & 1
         for j in range(n):
             y[j] += dt / 6.0 * (k[0, j] + 2.0 * k[1, j] + 2.0 * k[2, j] + k[3, j])
         t = t0 + (i + 1) * dt
-    return edges, t
+    return edges, fails, t
 
 
 @njit(
-    types.Tuple((_I8, _F8))(_A1, types.int64[::1], _F8, _A1, _A2, LAW_TYPE, _A1, _A1, _I8, _A2),
+    types.Tuple((_I8, _I8, _F8))(
+        _A1, types.int64[::1], _F8, _A1, _A2, LAW_TYPE, _A1, _A1, _A1, _A2
+    ),
     cache=True,
 )
-def _run_chunks(y, bounds, dt, p, modes, law, grid, lp, nwork, out):
+def _run_chunks(y, bounds, dt, p, modes, law, grid, lp, work, out):
     """:func:`_run` over the chunks [bounds[c], bounds[c + 1]) in one call (no progress
-    bar: a call from Python that passes the law costs about 0.3 ms). Returns (edges, t)."""
+    bar: a call from Python that passes the law costs about 0.3 ms). Returns (edges,
+    failures, t)."""
     edges = 0
+    fails = 0
     t = 0.0
     for c in range(bounds.size - 1):
         b0 = bounds[c]
-        e, t = _run(y, b0 * dt, bounds[c + 1] - b0, dt, p, modes, law, grid, lp, nwork, out, b0)
+        e, f, t = _run(y, b0 * dt, bounds[c + 1] - b0, dt, p, modes, law, grid, lp, work, out, b0)
         edges += e
-    return edges, t
+        fails += f
+    return edges, fails, t
 
 
-@njit(_I8(_A1, _F8, _A1, _A2, LAW_TYPE, _A1, _A1, _I8, _A2, _I8), cache=True)
-def _record(y, t, p, modes, law, grid, lp, nwork, out, col):
-    """Store the outputs of state y at time t in column ``col``; returns the edge flag."""
-    work = np.empty(nwork)
+@njit(_I8(_A1, _F8, _A1, _A2, LAW_TYPE, _A1, _A1, _A1, _A2, _I8), cache=True)
+def _record(y, t, p, modes, law, grid, lp, work, out, col):
+    """Store the outputs of state y at time t in column ``col``; returns the law's flag."""
     xc, ur, delta = _position(t, y, p, modes)
     f, flag = law(xc, delta, grid, lp, work)
     _store(out, col, f, y, ur, delta)
@@ -245,7 +254,8 @@ class InteractionResult:
     speed, load, sample_rate : float
         V [m/s], P0 [N], 1/dt [Hz].
     contact : str
-        Contact law ("hertz", "mattress", "window").
+        Contact law ("hertz" or a model tagged time_domain: "mattress", "window",
+        "elastic_line").
     prefilter : str or None
         Quasi-static filter applied to the roughness before a "hertz" run.
     loss_of_contact : float
@@ -301,8 +311,8 @@ class InteractionOptions:
     contact : str, default "mattress"
         Contact law at every step, one of :func:`filters.interaction.contact.contacts`:
         ``"hertz"`` or a registered model tagged ``time_domain`` (``"mattress"``,
-        ``"window"``). The seed's run (b) is ``"mattress"``; run (a) is ``"hertz"`` with
-        ``prefilter="mattress"``.
+        ``"window"``, ``"elastic_line"``). The seed's run (b) is ``"mattress"``; run (a)
+        is ``"hertz"`` with ``prefilter="mattress"``.
     prefilter : str or None, default "mattress"
         Quasi-static contact filter applied once to the roughness before a ``"hertz"``
         run (its ``equivalent_roughness``; one of
@@ -354,7 +364,7 @@ class InteractionOptions:
 
 def _initial_approach(law, xc, delta0, load):
     """Approach [m] carrying P0 at xc (bisection on the monotone contact law)."""
-    work = np.empty(law.work_size)
+    work = np.zeros(law.work_size)
 
     def force(d):
         return law.force(xc, d, work)
@@ -437,11 +447,12 @@ def simulate(
     Raises
     ------
     ContactEdgeError
-        If the mattress contact reaches the end of the window (increase ``window``).
+        If the contact reaches the end of the law's window (increase ``window``).
     ResolutionError
         If the roughness grid is too coarse for the mattress.
     ConvergenceError
-        If the explicit stepping diverges (time step too long for the stiffest mode).
+        If the explicit stepping diverges (time step too long for the stiffest mode), or
+        the contact law found no solution at a force evaluation (its flag bit 2).
 
     References
     ----------
@@ -508,7 +519,8 @@ def simulate(
     modes = rail.arrays()
     y = np.zeros(4 + 2 * modes.shape[0])
     out = np.empty((5 + (y.size if options.record_states else 0), n_steps + 1))
-    kernel = (law.kernel, law.grid, law.params, law.work_size)
+    work = np.zeros(law.work_size)
+    kernel = (law.kernel, law.grid, law.params, work)
 
     bounds = np.linspace(0, n_steps, min(options.chunks, n_steps) + 1).astype(np.int64)
     bar = None
@@ -516,20 +528,29 @@ def simulate(
         from tqdm import tqdm
 
         bar = tqdm(total=n_steps, unit="step", desc=f"interaction ({contact})")
-    edges = 0
+    edges = fails = 0
     t = 0.0
     start = _time.perf_counter()
     if bar is None:
-        edges, t = _run_chunks(y, bounds, dt, prm, modes, *kernel, out)
+        edges, fails, t = _run_chunks(y, bounds, dt, prm, modes, *kernel, out)
     else:
         for b0, b1 in zip(bounds[:-1], bounds[1:], strict=True):
-            e, t = _run(y, b0 * dt, int(b1 - b0), dt, prm, modes, *kernel, out, int(b0))
+            e, fl, t = _run(y, b0 * dt, int(b1 - b0), dt, prm, modes, *kernel, out, int(b0))
             edges += e
+            fails += fl
             bar.update(int(b1 - b0))
-    edges += _record(y, n_steps * dt, prm, modes, *kernel, out, n_steps)
+    flag = _record(y, n_steps * dt, prm, modes, *kernel, out, n_steps)
+    edges += flag & 1
+    fails += (flag >> 1) & 1
     wall = _time.perf_counter() - start
     if bar is not None:
         bar.close()
+    if fails:
+        raise ConvergenceError(
+            f"the {contact} contact law found no solution in {fails} force evaluations",
+            reason="contact law",
+            iterations=n_steps,
+        )
     if not np.all(np.isfinite(out)):
         raise ConvergenceError(
             "the time stepping diverged (non-finite state): increase sample_rate "
@@ -539,7 +560,7 @@ def simulate(
         )
     if edges:
         raise ContactEdgeError(
-            f"the mattress contact reached the end of its window (a' = {window:g} a) in "
+            f"the {contact} contact reached the end of its window (a' = {window:g} a) in "
             f"{edges} force evaluations: increase window"
         )
     tt = np.arange(n_steps + 1) * dt

@@ -9,10 +9,14 @@ from validation.benchmarks import bench_elastic_line
 
 def test_benchmark_runs_and_reports_its_figures():
     """The benchmark shall time both models on the same dipped-joint positions, agree with
-    Boussinesq there within 0.1 um, and report the ratio and the per-evaluation cost of
-    the time-domain kernel."""
+    Boussinesq there within 0.1 um, and report the ratio, the per-evaluation cost of the
+    time-domain kernel and law, and the interaction's real-time factors."""
     out = bench_elastic_line.run(
-        loads=(50e3,), n_positions=4, time_domain_steps=50, time_domain_cases=("corrugated",)
+        loads=(50e3,),
+        n_positions=4,
+        time_domain_steps=50,
+        time_domain_cases=("corrugated",),
+        interaction_duration=0.002,
     )
     row = out["dipped"][0]
     assert row["max_q_difference_m"] < 1e-7
@@ -20,3 +24,9 @@ def test_benchmark_runs_and_reports_its_figures():
         assert np.isfinite(row[key]) and row[key] > 0, key
     for td in out["time_domain"]:
         assert np.isfinite(td["s_per_evaluation"]) and td["s_per_evaluation"] > 0
+        # the law and the exact solve on the same evaluations: the law's check, 1e-5 P0
+        assert td["law_max_force_difference_N"] <= 1e-5 * td["load_N"]
+        assert td["law_counters"]["failures"] == 0
+    it = out["interaction"]
+    for k in ("mattress", "elastic_line"):
+        assert it[k]["real_time_factor"] > 0 and it[k]["wall_s"] > 0

@@ -18,8 +18,17 @@ time-domain model (issue 17).
    (:func:`filters.interaction.case_profile`: block-braked wheel at 100 km/h, corrugated
    rail at 140 km/h, dipped joint at 100 km/h; 25 kN). The approach follows the
    quasi-static approach along the path plus 10 % of delta0 at 300 Hz, and each stage
-   differs slightly, so no evaluation is a repeat. Printed: seconds per evaluation and
-   the real-time factor 1 / (4 x 40 kHz x cost) (>= 1 is real time).
+   differs slightly, so no evaluation is a repeat. Both the exact warm-started solve
+   and the time-domain law (:func:`filters.elastic_line.time_domain_law`: predictor,
+   simplified Newton on a kept factorisation, the exact solve as fall-back) are timed on
+   the same evaluations; printed: seconds per evaluation, the real-time factor
+   1 / (4 x 40 kHz x cost) (>= 1 is real time), and the law's counters (where its time
+   goes: refreshes of the coefficients and factorisation, exact solves, and why).
+3. The interaction itself (``contact-filters interaction``,
+   :func:`filters.interaction.simulate`): the seed's Fig. 9a scene (block-braked wheel
+   roughness, 100 km/h, 25 kN, 40 kHz) run with the mattress and with the elastic line
+   in the loop, one after the other in the same process: simulated time / wall time of
+   each (the stepping, compilation excluded) and their ratio.
 
 Run ``python -m validation.benchmarks.bench_elastic_line`` (or call :func:`run`).
 """
@@ -33,7 +42,7 @@ import time
 
 import numpy as np
 
-__all__ = ["run", "dipped_speed", "time_domain_speed"]
+__all__ = ["run", "dipped_speed", "time_domain_speed", "interaction_speed"]
 
 
 def _one_core():
@@ -116,6 +125,31 @@ def _stage_loop():
     return loop
 
 
+@functools.cache
+def _law_loop():
+    """The same stage loop calling the time-domain law's kernel."""
+    from numba import njit
+
+    from filters import _elastic_line_law as law
+
+    force = law.elastic_line_force
+
+    @njit(cache=True)
+    def loop(r, xstart, speed, dt, nsteps, dqs, d0, params, work, out):
+        m = 0
+        for i in range(nsteps):
+            for s, half in ((0, 0), (1, 1), (2, 1), (3, 2)):
+                t = (i + 0.5 * half) * dt
+                d = dqs[2 * i + half] + 0.1 * d0 * math.sin(2.0 * math.pi * 300.0 * t)
+                d += 1e-4 * d0 * s
+                f, fl = force(xstart + speed * t, d, r, params, work)
+                out[m] = f
+                m += 1
+        return m
+
+    return loop
+
+
 def time_domain_speed(
     name: str, *, steps: int = 2000, sample_rate: float = 40e3, warmup: int = 40
 ) -> dict:
@@ -164,6 +198,31 @@ def time_domain_speed(
         out,
     )
     per = (time.perf_counter() - t0) / m
+    # the time-domain law on the same evaluations (strips of the interaction's window)
+    from filters import _elastic_line_law
+
+    law = elastic_line.time_domain_law(scene, c.x, c.r, half_window=tdc.options.window * a)
+    law_loop = _law_loop()
+    work = np.zeros(law.work_size)
+    out_law = np.empty_like(out)
+    law_loop(c.r, xs, c.speed, dt, warmup, d_qs, scene.approach, law.params, work, out_law)
+    before = _elastic_line_law.counters(work)
+    t0 = time.perf_counter()
+    law_loop(
+        c.r,
+        xs + c.speed * warmup * dt,
+        c.speed,
+        dt,
+        steps,
+        d_qs[2 * warmup :],
+        scene.approach,
+        law.params,
+        work,
+        out_law,
+    )
+    per_law = (time.perf_counter() - t0) / m
+    after = _elastic_line_law.counters(work)
+    counts = {k: after[k] - before[k] for k in after if not k.startswith("largest")}
     return {
         "case": name,
         "speed_m_s": c.speed,
@@ -174,7 +233,53 @@ def time_domain_speed(
         "real_time_factor": 1.0 / (4.0 * sample_rate * per),
         "force_min_N": float(out[:m].min()),
         "force_max_N": float(out[:m].max()),
+        "law_s_per_evaluation": per_law,
+        "law_real_time_factor": 1.0 / (4.0 * sample_rate * per_law),
+        "law_max_force_difference_N": float(np.max(np.abs(out_law[:m] - out[:m]))),
+        "law_counters": counts,
     }
+
+
+def interaction_speed(
+    case: str = "block_braked", *, duration: float = 0.1, sample_rate: float = 40e3
+) -> dict:
+    """The interaction run with the mattress and with the elastic line in the loop.
+
+    Parameters
+    ----------
+    case : str
+        Interaction case (:func:`filters.interaction.case_profile`; default the seed's
+        Fig. 9a scene at 100 km/h).
+    duration : float
+        Simulated time of each run [s].
+    sample_rate : float
+        1 / dt [Hz].
+
+    Returns
+    -------
+    dict
+        Per contact law (``mattress``, ``elastic_line``): ``wall_s`` (the stepping, as
+        :attr:`filters.interaction.InteractionResult.wall_time`) and ``real_time_factor``
+        (simulated / wall time); ``ratio`` (elastic line wall / mattress wall), the case,
+        speed [m/s], steps.
+    """
+    from filters.interaction import InteractionOptions, case_profile, simulate
+    from filters.scene import Scene
+
+    c = case_profile(case, duration=duration + 0.02)
+    scene = Scene(load=c.load)
+    small = case_profile(case, duration=0.01)
+    out = {"case": case, "speed_m_s": c.speed, "duration_s": duration}
+    for contact in ("mattress", "elastic_line"):
+        # compile (or load the cache) on a short run first
+        tiny = InteractionOptions(contact=contact, duration=0.001, sample_rate=sample_rate)
+        simulate(Scene(load=small.load), small.x, small.r, speed=small.speed, options=tiny)
+        opts = InteractionOptions(contact=contact, duration=duration, sample_rate=sample_rate)
+        res = simulate(scene, c.x, c.r, speed=c.speed, options=opts)
+        out[contact] = {"wall_s": res.wall_time, "real_time_factor": res.real_time_factor}
+        out["steps"] = res.time.size - 1
+    out["ratio"] = out["elastic_line"]["wall_s"] / out["mattress"]["wall_s"]
+    return out
 
 
 def run(
@@ -184,15 +289,19 @@ def run(
     repeats: int = 3,
     time_domain_steps: int = 2000,
     time_domain_cases=("block_braked", "corrugated", "dipped_joint"),
+    interaction_duration: float = 0.1,
 ) -> dict:
-    """Both parts of the benchmark on one core; returns {"dipped": [...], "time_domain": [...]}."""
+    """The three parts of the benchmark on one core; returns {"dipped": [...],
+    "time_domain": [...], "interaction": {...}} (no interaction run when
+    ``interaction_duration`` is 0)."""
     cpus = _one_core()
     try:
         dipped = [dipped_speed(ld, n_positions=n_positions, repeats=repeats) for ld in loads]
         td = [time_domain_speed(n, steps=time_domain_steps) for n in time_domain_cases]
+        inter = interaction_speed(duration=interaction_duration) if interaction_duration else None
     finally:
         os.sched_setaffinity(0, cpus)
-    return {"dipped": dipped, "time_domain": td}
+    return {"dipped": dipped, "time_domain": td, "interaction": inter}
 
 
 def main() -> None:
@@ -219,6 +328,33 @@ def main() -> None:
             f"{t['s_per_evaluation'] * 1e6:8.1f} us/evaluation -> real-time factor "
             f"{t['real_time_factor']:.3f} (force {t['force_min_N'] / 1e3:.1f}.."
             f"{t['force_max_N'] / 1e3:.1f} kN)"
+        )
+        print(
+            f"  {'':13s} law: {t['law_s_per_evaluation'] * 1e6:8.1f} us/evaluation -> "
+            f"real-time factor {t['law_real_time_factor']:.3f}, max |F_law - F_exact| "
+            f"{t['law_max_force_difference_N']:.3g} N"
+        )
+        cn = t["law_counters"]
+        ev = cn.pop("evaluations")
+        print(
+            f"  {'':13s} law per evaluation: "
+            + ", ".join(f"{k} {val / ev:.3g}" for k, val in cn.items())
+        )
+    it = out["interaction"]
+    if it is not None:
+        print(
+            f"interaction ({it['case']}, {it['speed_m_s'] * 3.6:.0f} km/h, {it['steps']} RK4 "
+            f"steps at 40 kHz = {it['duration_s']:g} s simulated), same run, one core:"
+        )
+        for k in ("mattress", "elastic_line"):
+            print(
+                f"  {k:13s} wall {it[k]['wall_s']:8.3f} s -> {it[k]['real_time_factor']:.3f}x "
+                "real time"
+            )
+        rt = it["elastic_line"]["real_time_factor"]
+        print(
+            f"  elastic line / mattress wall time: {it['ratio']:.0f}; real time "
+            + ("reached" if rt >= 1 else f"NOT reached (short by a factor {1 / rt:.0f})")
         )
 
 
