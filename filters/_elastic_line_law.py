@@ -599,6 +599,12 @@ def _evaluate(xc, delta, r, params, work):
     # is below h c, c = pi E': S > 1 for a strip of vanishing width)
     ptol = 0.25 * ftol * geo[3] / h
 
+    def refresh():
+        return _refresh(
+            w, kap, e, delta, geo, grd, tab, tabz, selft, ws, act, zl, mark, bh, db, cc, s3,
+            z3, gs, ls, gv, hh, dsc, fac,
+        )  # fmt: skip
+
     sc[8] += 1.0
     emax = _k._strip_gaps(r, dx, xc, jj, geo, e)
     flag = 0
@@ -635,32 +641,7 @@ def _evaluate(xc, delta, r, params, work):
                 if events > MAX_EVENTS:
                     sc[16] += 1.0
                     break
-                na, nz, fok, fl = _refresh(
-                    w,
-                    kap,
-                    e,
-                    delta,
-                    geo,
-                    grd,
-                    tab,
-                    tabz,
-                    selft,
-                    ws,
-                    act,
-                    zl,
-                    mark,
-                    bh,
-                    db,
-                    cc,
-                    s3,
-                    z3,
-                    gs,
-                    ls,
-                    gv,
-                    hh,
-                    dsc,
-                    fac,
-                )
+                na, nz, fok, fl = refresh()
                 sc[10] += 1.0
                 sc[13] += 1.0
                 if fl or not fok or na == 0:
@@ -674,32 +655,7 @@ def _evaluate(xc, delta, r, params, work):
             if not fresh:
                 drift = _gradient(w, kap, act, na, e, delta, geo, grd, bh, db, cc, s3, gs, ls, gv)
                 if drift > RHO:  # the widths left the cached coefficients: refresh here
-                    na, nz, fok, fl = _refresh(
-                        w,
-                        kap,
-                        e,
-                        delta,
-                        geo,
-                        grd,
-                        tab,
-                        tabz,
-                        selft,
-                        ws,
-                        act,
-                        zl,
-                        mark,
-                        bh,
-                        db,
-                        cc,
-                        s3,
-                        z3,
-                        gs,
-                        ls,
-                        gv,
-                        hh,
-                        dsc,
-                        fac,
-                    )
+                    na, nz, fok, fl = refresh()
                     sc[10] += 1.0
                     if fl or not fok:
                         sc[18] += 1.0
@@ -744,32 +700,7 @@ def _evaluate(xc, delta, r, params, work):
                 if refreshed and adf > prev:
                     sc[20] += 1.0
                     break
-                na, nz, fok, fl = _refresh(
-                    w,
-                    kap,
-                    e,
-                    delta,
-                    geo,
-                    grd,
-                    tab,
-                    tabz,
-                    selft,
-                    ws,
-                    act,
-                    zl,
-                    mark,
-                    bh,
-                    db,
-                    cc,
-                    s3,
-                    z3,
-                    gs,
-                    ls,
-                    gv,
-                    hh,
-                    dsc,
-                    fac,
-                )
+                na, nz, fok, fl = refresh()
                 sc[10] += 1.0
                 if fl or not fok or na == 0:
                     sc[18] += 1.0
@@ -802,32 +733,7 @@ def _evaluate(xc, delta, r, params, work):
         # the converged state is checked by the refresh below, which evaluates the
         # coordinates at it (fl2)
         fail = fl & (_k.FLAG_STALL | _k.FLAG_CAP) != 0
-        na, nz, fok, fl2 = _refresh(
-            w,
-            kap,
-            e,
-            delta,
-            geo,
-            grd,
-            tab,
-            tabz,
-            selft,
-            ws,
-            act,
-            zl,
-            mark,
-            bh,
-            db,
-            cc,
-            s3,
-            z3,
-            gs,
-            ls,
-            gv,
-            hh,
-            dsc,
-            fac,
-        )
+        na, nz, fok, fl2 = refresh()
         sc[10] += 1.0
         if fail or fl2 or not fok:
             sc[15] += 1.0
