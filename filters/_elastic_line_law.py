@@ -24,17 +24,25 @@ within a pair only the approach changes (by up to some per cent of delta0). The 
    second-order Taylor expansion (widths within RHO = 2 % of the cached ones: the
    truncation is (2e-2)^3 / 6 of the coefficient's scale, about 1e-6) and the self
    coefficient its regular part expanded the same way plus the exact logarithm;
-3. the *error check*: the change of the strip forces h sum |dw| of a correction bounds
-   the force error of the state it corrects (the sum of the absolute changes: a
-   correction that moves load between strips changes the total little while the state
-   is still far from the solution); the state is accepted when that change is within
-   ``force_tol`` (P0 ``force_tol``, N); the accepted state is then the corrected one,
-   whose error is the contraction theta (< 1/4, else the factorisation is refreshed)
-   times that bound. Strips whose load turns negative leave, strips whose centre-line gap
-   (the cached influence of the loaded strips at zero test width) closes enter (the
-   exact solver's rule), and the factorisation and the coefficients are refreshed at the
-   current state (the exact Hessian there), as they are when the widths leave their
-   2 % or the corrections contract by less than 4 per step;
+3. the *error check*: the change d = h sum (|dw| + w |dkap| / kap) of a correction
+   measures the force error of the state it corrects (the sum of the absolute changes:
+   a correction that moves load between strips changes the total little while the
+   state is still far from the solution; a relative change of kap counts as the same
+   relative change of the load, both entering through the width); the corrected
+   state's error is then about d theta / (1 - theta) for a contraction theta per
+   correction (Hairer and Wanner, section IV.8), theta = d_k / d_(k-1) measured on the
+   current factorisation, or THETA_FIRST = 0.9 assumed for its first correction (the
+   one after the predictor then passes when d <= force_tol / 9: a smooth profile). The
+   state is accepted when d and that estimate are within SAFETY = 1/2 of ``force_tol``
+   (P0 ``force_tol``, N) and the widths are within RHO_ACCEPT = 0.5 % of the cached
+   ones (the cached first derivatives in the widths are exact to first order: the (K3)
+   residual errs by the square of the offset; else the coefficients are refreshed there
+   and the corrections go on). Strips whose load
+   turns negative leave, strips whose centre-line gap (the cached influence of the
+   loaded strips at zero test width) closes enter (the exact solver's rule), and the
+   factorisation and the coefficients are refreshed at the current state (the exact
+   Hessian there), as they are when the widths leave their 2 % or the corrections
+   contract by less than 4 per step;
 4. the *fall-back*: when the corrections do not meet the check within MAX_CORRECTIONS
    (after a refresh), the evaluation is solved afresh by the exact solver
    (:func:`filters._elastic_line_kernels.solve_strips`, Newton with line search and
@@ -45,9 +53,11 @@ within a pair only the approach changes (by up to some per cent of delta0). The 
    (from the Hertz line load of the local interpenetration).
 
 So the force returned is the exact per-step solution's within the check's bound.
-Measured (``tests/filters/test_elastic_line_law.py``: every evaluation of 600-step runs
-of the seed's Fig. 9a and 9b scenes against a cold-started exact solve at the same
-(x_c, delta)): at most 2e-6 P0 on Fig. 9a, 6e-6 P0 on Fig. 9b, under force_tol = 1e-5.
+Measured against a cold-started exact solve at the same (x_c, delta), every evaluation
+of 2000-step runs (8040 evaluations each, the static bisection's included) of the seed's
+Fig. 9 scenes: at most 1.1e-6 P0 on Fig. 9a (block-braked wheel, 100 km/h), 3.2e-7 P0
+on Fig. 9b (corrugated rail, 140 km/h), 6.5e-8 P0 on the dipped joint, under force_tol
+= 1e-5 (``tests/filters/test_elastic_line_law.py`` checks 600-step runs).
 
 Cost (``validation/benchmarks/bench_elastic_line.py``, 25 kN, 40 kHz, one core of a
 loaded 2-core machine): 20 us per evaluation on the dipped joint (one correction,
@@ -96,10 +106,21 @@ HEADER = 32
 
 #: Largest relative change of a strip width before the cached coefficients are refreshed.
 RHO = 0.02
+#: Largest relative width offset from the cached coefficients at an accepted state: the
+#: cached first width derivatives are exact to first order only, so the gradient's
+#: (K3) part errs by O(offset^2) there (measured: 7e-5 delta0 at 2 %, a 1.1e-5 P0 force
+#: error on the corrugated rail).
+RHO_ACCEPT = 0.005
 #: Simplified Newton corrections allowed per evaluation before the exact solve.
 MAX_CORRECTIONS = 6
 #: Contraction per correction beyond which the factorisation is refreshed.
 THETA = 0.25
+#: The check's estimates must be within SAFETY force_tol (a margin: they assume a steady
+#: contraction).
+SAFETY = 0.5
+#: The contraction assumed for the first correction on a factorisation (not yet
+#: measured): its force change must be within force_tol (1 - THETA_FIRST) / THETA_FIRST.
+THETA_FIRST = 0.9
 #: Active-set changes handled per evaluation before the exact solve.
 MAX_EVENTS = 3
 
@@ -476,16 +497,18 @@ def _apply(fac, dsc, m2, v):
 @njit(cache=True)
 def _move(w, kap, act, na, step, h):
     """Add ``step`` (dw, dkap) to the strips in contact (kap by at most a factor
-    KAP_STEP); returns (the size of the change of the strip forces h sum |dw| [N], True
+    KAP_STEP); returns (the size of the change, h sum (|dw| + w |dkap| / kap) [N], True
     if a load turned negative: those strips are set to 0). The sum of the absolute
     changes, not of the changes: a correction that moves load between strips changes
-    the total little while the state is still far from the solution."""
+    the total little while the state is still far from the solution; a relative change
+    of kap counts as the same relative change of the strip's load (both enter through
+    the width, b^2 = kap w), so that a width still moving is not taken for converged."""
     df = 0.0
     left = False
     for p in range(na):
         i = act[p]
-        df += abs(step[p])
-        v = w[i] + step[p]
+        wi = w[i]
+        v = wi + step[p]
         if v > 0.0:
             w[i] = v
         else:
@@ -494,7 +517,21 @@ def _move(w, kap, act, na, step, h):
         k0 = kap[i]
         kk = k0 + step[na + p]
         kap[i] = min(max(kk, k0 / _k.KAP_STEP), k0 * _k.KAP_STEP)
+        df += abs(step[p]) + wi * abs(kap[i] - k0) / k0
     return h * df, left
+
+
+@njit(cache=True)
+def _drift(w, kap, act, na, bh, h):
+    """The largest relative offset |beta - beta^| / beta^ of the widths of the strips in
+    contact from those of the cached coefficients."""
+    out = 0.0
+    for p in range(na):
+        i = act[p]
+        a = abs(math.sqrt(kap[i] * w[i]) / h - bh[p]) / bh[p]
+        if a > out:
+            out = a
+    return out
 
 
 @njit(cache=True)
@@ -577,6 +614,7 @@ def _evaluate(xc, delta, r, params, work):
     tol = params[P_TOL]
     max_iter = int(params[P_MAXIT])
     ftol = params[P_FTOL]
+    fchk = SAFETY * ftol  # what the estimates of the check must meet
     tab, tabz, selft = _tables(params)
     off = params[HEADER : HEADER + 43]
 
@@ -672,7 +710,22 @@ def _evaluate(xc, delta, r, params, work):
             adf = abs(df)
             if left:
                 continue
-            if adf <= ftol:
+            # the force error left after this correction, adf theta / (1 - theta), with the
+            # contraction theta = adf / prev measured on this factorisation, or THETA_FIRST
+            # for its first correction
+            theta = adf / prev if prev < math.inf else THETA_FIRST
+            if adf <= fchk and theta < 1.0 and adf * theta <= fchk * (1.0 - theta):
+                if _drift(w, kap, act, na, bh, h) > RHO_ACCEPT:
+                    # the corrected widths left the cached coefficients: refresh there
+                    na, nz, fok, fl = refresh()
+                    sc[10] += 1.0
+                    if fl or not fok or na == 0:
+                        sc[18] += 1.0
+                        break
+                    refreshed = True
+                    fresh = True
+                    prev = math.inf
+                    continue
                 # 3. the check passed: does a strip out of contact now penetrate?
                 who, g_who, other = _penetration(
                     w, kap, act, na, e, delta, geo, bh, zl, nz, z3, mark, ptol
