@@ -60,12 +60,15 @@ on Fig. 9b (corrugated rail, 140 km/h), 6.5e-8 P0 on the dipped joint, under for
 = 1e-5 (``tests/filters/test_elastic_line_law.py`` checks 600-step runs).
 
 Cost (``validation/benchmarks/bench_elastic_line.py``, 25 kN, 40 kHz, one core of a
-loaded 2-core machine): 20 us per evaluation on the dipped joint (one correction,
-almost never a refresh), 120 us on the corrugated rail, 300 us on the block-braked
-wheel roughness (the contact in three to seven patches of one to three strips; half the
-evaluations, those at a new x_c, fall back to the exact solve, after three refreshes
-on average): 0.3, 0.05 and 0.02 times real time. The counters (:data:`COUNTERS`) say
-which step the time goes to.
+loaded 2-core machine, the interaction's strips, a' = 4 a0: 69 strips): 28 us per
+evaluation on the dipped joint, 116 us on the corrugated rail, 225 us on the
+block-braked wheel roughness (the contact in three to seven patches of one to three
+strips; half the evaluations, those at a new x_c, fall back to the exact solve, after
+three refreshes on average): 0.22, 0.054 and 0.028 times real time. The exact solve
+warm-started from the previous evaluation alone
+(:func:`filters._elastic_line_kernels.force_at`) costs 54, 98 and 178 us there: the
+law gains on smooth profiles only. The counters (:data:`COUNTERS`) say which step the
+time goes to.
 
 Layout: ``grid`` the roughness r [m] on spacing dx; ``params`` the header below, then the
 coefficient tables of :mod:`filters.elastic_line` (tab, tabz, selft, flattened); ``work``
