@@ -44,7 +44,10 @@ within a pair only the approach changes (by up to some per cent of delta0). The 
    Hessian there), as they are when the widths leave their 2 % or the corrections
    contract by less than 4 per step;
 4. the *fall-back*: when the corrections do not meet the check within MAX_CORRECTIONS
-   (after a refresh), the evaluation is solved afresh by the exact solver
+   (after a refresh), or the wheel has moved by more than a quarter strip since the
+   last evaluation and the last such attempt failed (the next SKIP_AFTER_FAIL new
+   positions then skip the attempt: on rough profiles the active set changes at every
+   new position), the evaluation is solved afresh by the exact solver
    (:func:`filters._elastic_line_kernels.solve_strips`, Newton with line search and
    active-set updates to 1e-8 delta0), warm-started from the previous solution, then
    refactorised (a width beyond the tables at an intermediate iterate is no failure:
@@ -61,14 +64,15 @@ on Fig. 9b (corrugated rail, 140 km/h), 6.5e-8 P0 on the dipped joint, under for
 
 Cost (``validation/benchmarks/bench_elastic_line.py``, 25 kN, 40 kHz, one core of a
 loaded 2-core machine, the interaction's strips, a' = 4 a0: 69 strips): 28 us per
-evaluation on the dipped joint, 116 us on the corrugated rail, 225 us on the
-block-braked wheel roughness (the contact in three to seven patches of one to three
-strips; half the evaluations, those at a new x_c, fall back to the exact solve, after
-three refreshes on average): 0.22, 0.054 and 0.028 times real time. The exact solve
-warm-started from the previous evaluation alone
-(:func:`filters._elastic_line_kernels.force_at`) costs 54, 98 and 178 us there: the
-law gains on smooth profiles only. The counters (:data:`COUNTERS`) say which step the
-time goes to.
+evaluation on the dipped joint, 98 us on the corrugated rail, 185 us on the
+block-braked wheel roughness, 0.22, 0.064 and 0.034 times real time. On the rough
+profiles the contact is in three to seven patches of one to three strips and half the
+evaluations, those at a new x_c, go to the exact solve (about 300 us there, 9 Newton
+iterations on average, up to 29, with active-set changes); those at the same x_c cost
+20 to 30 us. The exact solve warm-started from the previous evaluation alone
+(:func:`filters._elastic_line_kernels.force_at`) costs 53, 95 and 178 us per
+evaluation: the law gains on smooth profiles only. The counters (:data:`COUNTERS`) say
+which step the time goes to.
 
 Layout: ``grid`` the roughness r [m] on spacing dx; ``params`` the header below, then the
 coefficient tables of :mod:`filters.elastic_line` (tab, tabz, selft, flattened); ``work``
@@ -124,11 +128,14 @@ SAFETY = 0.5
 #: The contraction assumed for the first correction on a factorisation (not yet
 #: measured): its force change must be within force_tol (1 - THETA_FIRST) / THETA_FIRST.
 THETA_FIRST = 0.9
+#: After an attempt at a new wheel position (moved by more than a quarter strip) fell
+#: back to the exact solve, the next SKIP_AFTER_FAIL new positions go to it at once.
+SKIP_AFTER_FAIL = 8
 #: Active-set changes handled per evaluation before the exact solve.
 MAX_EVENTS = 3
 
 # --- work scalars ----------------------------------------------------------------------------
-W_VALID, W_DELTA, W_NA, W_NZ = 0, 1, 2, 3
+W_VALID, W_DELTA, W_NA, W_NZ, W_XC, W_SKIP = 0, 1, 2, 3, 4, 5
 #: Counters kept in ``work`` (index: meaning), read by the benchmark and the tests.
 COUNTERS = {
     8: "evaluations",
@@ -144,6 +151,7 @@ COUNTERS = {
     18: "fallback: refresh failed",
     19: "fallback: correction cap",
     20: "fallback: diverging",
+    21: "exact solves at once (a new position after a failed attempt at one)",
 }
 N_SCALARS = 32
 _FLAG_EDGE = 1
@@ -659,7 +667,12 @@ def _evaluate(xc, delta, r, params, work):
     na = int(sc[W_NA])
     nz = int(sc[W_NZ])
     ok = False
-    if sc[W_VALID] > 0.0 and na > 0:
+    moved = abs(xc - sc[W_XC]) > 0.25 * h
+    skip = moved and sc[W_SKIP] > 0.0
+    if skip:
+        sc[W_SKIP] -= 1.0
+        sc[21] += 1.0
+    if sc[W_VALID] > 0.0 and na > 0 and not skip:
         for i in range(n):
             w0[i] = w[i]
             k0[i] = kap[i]
@@ -770,6 +783,8 @@ def _evaluate(xc, delta, r, params, work):
             for i in range(n):
                 w[i] = w0[i]
                 kap[i] = k0[i]
+        if moved:
+            sc[W_SKIP] = 0.0 if ok else float(SKIP_AFTER_FAIL)
     if not ok:
         # 4. the exact solve, warm-started (cold after a loss of contact)
         sc[11] += 1.0
@@ -800,6 +815,7 @@ def _evaluate(xc, delta, r, params, work):
     sc[W_NA] = na
     sc[W_NZ] = nz
     sc[W_DELTA] = delta
+    sc[W_XC] = xc
     tot = 0.0
     for i in range(n):
         es[i] = e[i]
