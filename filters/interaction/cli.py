@@ -143,7 +143,7 @@ def run(args: argparse.Namespace, *, plot: Callable | None = None) -> int:
             staged_paths.append(staged.dir / "interaction.png")
     print(
         f"simulated {res.duration:.4g} s in {res.wall_time:.3g} s wall "
-        f"({res.real_time_factor:.1f}x real time); loss of contact "
+        f"({res.real_time_factor:.2g}x real time); loss of contact "
         f"{100 * res.loss_of_contact:.2f} % of samples"
     )
     for pth in staged_paths:
