@@ -124,6 +124,8 @@ def settings(model: str) -> list[tuple[str, int, dict]]:
 
     >>> [s[0] for s in settings("boussinesq")]
     ['resolution 4', 'resolution 8', 'resolution 16', 'resolution 32']
+    >>> [s[0] for s in settings("elastic_line")]  # resolution >= 4 (its Options)
+    ['resolution 4', 'resolution 8']
     >>> settings("window")[0]
     ('20 samples/2a', 20, {})
     """
@@ -131,10 +133,21 @@ def settings(model: str) -> list[tuple[str, int, dict]]:
     res = getattr(opts, "resolution", None) if dataclasses.is_dataclass(opts) else None
     if isinstance(res, int | float) and not isinstance(res, bool) and res > 0:
         return [
-            (f"resolution {f * opts.resolution:g}", 160, {"resolution": f * opts.resolution})
+            (f"resolution {f * res:g}", 160, {"resolution": f * res})
             for f in RESOLUTION_FRACTIONS
+            if _accepted(opts, f * res)
         ]
     return [(f"{n} samples/2a", n, {}) for n in SAMPLES_PER_CONTACT]
+
+
+def _accepted(opts, resolution: float) -> bool:
+    """True when the model's options record takes ``resolution`` (a fraction of the
+    default below the model's allowed range is left out, not run)."""
+    try:
+        dataclasses.replace(opts, resolution=resolution)
+    except ValueError:
+        return False
+    return True
 
 
 def _live(model: str) -> bool:
