@@ -86,8 +86,10 @@ def test_selection_picks_the_window_for_gentle_long_roughness(refdir):
 
 
 def test_selection_refuses_fast_models_where_the_trough_is_lost(refdir):
-    """A steep cosine (CR about 0.3 at f_ND 0.5) shall not be given a fast model at a 1 dB
-    tolerance, and the reason shall say why."""
+    """A steep cosine (CR about 0.3 at f_ND 0.5) shall not be given one of the seed's fast
+    filters (window, mattress, Remington: 3-5 dB off the FE there, stability map) at a
+    1 dB tolerance, and the reason shall say why; the pick shall be a model whose mapped
+    error there meets the tolerance (the elastic line, 0.003 dB against the FE, issue 17)."""
     s = Scene(approach=40e-6)
     lam = 2 * s.semi_length / 0.5
     amp = roughness.amplitude_for_curvature_ratio(
@@ -96,5 +98,11 @@ def test_selection_refuses_fast_models_where_the_trough_is_lost(refdir):
     x = np.arange(40000) * 2.5e-5
     r = roughness.cosine(x, amplitude=amp, wavelength=lam)
     rec = select.recommend(s, x, r, tolerance_dB=1.0, directory=refdir)
-    assert rec.model in ("boussinesq", "fem"), rec
-    assert "tolerance" in rec.reason or "outside" in rec.reason
+    assert rec.model not in ("window", "mattress", "remington"), rec
+    assert rec.errors_dB[rec.model] <= 1.0, rec
+    for seed in ("window", "mattress", "remington"):
+        assert rec.errors_dB[seed] > 1.0 and f"{seed} " in rec.reason, rec
+    # a tolerance no fast model meets there: a reference model, and the reason says so
+    strict = select.recommend(s, x, r, tolerance_dB=0.001, directory=refdir)
+    assert strict.model in ("boussinesq", "fem"), strict
+    assert "no mapped fast model meets the tolerance" in strict.reason, strict
