@@ -14,9 +14,9 @@ Cases (issue 5; seed Figs 5, 6, 8):
     f_ND from the lower edge of the 0.1 band to the upper edge of the 5 band, three
     log-equal steps per one-third-octave band (55 values): q on crest and trough at
     constant load, H = (q_crest - q_trough)/(2A). The finite-element reference takes
-    every value at CR 10 (the full coverage, :data:`FULL_FEM_CASES`: meshes that follow
-    the wavelength, :data:`FEM_LEVELS`) and the 28 up to 0.71 (the 0.1 to 0.63 bands) at
-    CR 1 and 0.3, with its smooth solve on the same mesh subtracted; at CR 10 its finer
+    every value at CR 10 and 1 (the full coverage, :data:`FULL_FEM_CASES`: meshes that
+    follow the wavelength, :data:`FEM_LEVELS`) and the 28 up to 0.71 (the 0.1 to 0.63
+    bands) at CR 0.3, with its smooth solve on the same mesh subtracted; at CR 10 its finer
     level takes only the 8 values in the 0.63 and 1.0 bands, where it converges slowest
     (:data:`FIG6_FEM_FINER_BANDS`).
 ``dipped_25kN``, ``dipped_50kN``, ``dipped_100kN``
@@ -102,7 +102,7 @@ if FEM_COVERAGE not in FEM_COVERAGES:
 
 #: The cases whose finite-element files of the full coverage are stored (every level the
 #: manifest declares for them): these are declared with the full coverage by default.
-FULL_FEM_CASES: frozenset[str] = frozenset({"fig6_cr10"})
+FULL_FEM_CASES: frozenset[str] = frozenset({"fig6_cr10", "fig6_cr1"})
 
 
 def fem_coverage(case: str) -> str:
@@ -417,7 +417,8 @@ FIG6_FEM_MAX_F_ND = {
 #: ``validation/test_reference.py`` (0.3 dB, 0.5 dB in dip bands below -15 dB). Empty
 #: since CR 10 is stored with the full coverage (:data:`FULL_FEM_CASES`). The entry it
 #: had, kept for a case declared with the stored coverage, was the finite elements': in
-#: the 1.0 band at CR 10 (the filter notch, -22 dB) resolutions 6 and 8 differ by 0.632 dB (4 and 6 by 1.345 dB): H there is about
+#: the 1.0 band at CR 10 (the filter notch, -22 dB) resolutions 6 and 8 differ by
+#: 0.632 dB (4 and 6 by 1.345 dB): H there is about
 #: 0.04-0.12 and the FE resolves it to about 0.005-0.01. Resolution 8 agrees with the
 #: Boussinesq reference within 0.02 dB in that band, and the comparisons use the
 #: Boussinesq reference there; a strict expected failure in
