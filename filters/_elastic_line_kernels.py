@@ -404,6 +404,37 @@ def _factor(H, dsc, mu, L, m):
 
 
 @njit(cache=True)
+def _chain_rule(H, w, kap, act, na, beta, lt, by_strip):
+    """The Hessian H (2 na x 2 na) of the energy in (w, beta) of the strips in contact
+    ``act[:na]``, transformed in place to (w, kap) by the chain rule: beta = sqrt(kap w)/h,
+    dbeta/dw = beta/(2w), dbeta/dkap = beta/(2 kap), plus the gradient dPi/dbeta =
+    w lt times the second derivatives of beta. ``beta`` and ``lt`` are indexed by strip
+    (``by_strip``: entry act[p]) or by position p in the active set."""
+    m2 = 2 * na
+    for p in range(na):
+        i = act[p]
+        j = i if by_strip else p
+        b = beta[j]
+        ap = b / (2.0 * w[i])
+        cp = b / (2.0 * kap[i])
+        pb = na + p
+        for q in range(m2):
+            H[p, q] += ap * H[pb, q]
+        for q in range(m2):
+            H[q, p] += ap * H[q, pb]
+        for q in range(m2):
+            H[pb, q] *= cp
+        for q in range(m2):
+            H[q, pb] *= cp
+        gb = w[i] * lt[j]  # dPi/dbeta
+        H[p, p] -= gb * b / (4.0 * w[i] * w[i])
+        cross = gb * b / (4.0 * w[i] * kap[i])
+        H[p, pb] += cross
+        H[pb, p] += cross
+        H[pb, pb] -= gb * b / (4.0 * kap[i] * kap[i])
+
+
+@njit(cache=True)
 def _newton_step(w, kap, na, load_mode, load, geo, ws):
     """Newton step of (K1) in (w, kap) of the strips in contact into ws[17]:
     [dw (na), dkap (na), ddelta]. Returns the directional derivative of the energy
@@ -418,27 +449,12 @@ def _newton_step(w, kap, na, load_mode, load, geo, ws):
     rhs, rhs2, dsc, L, step, gv = ws[12], ws[13], ws[14], ws[15], ws[17], ws[18]
     h = geo[0]
     m2 = 2 * na
+    _chain_rule(H, w, kap, act, na, beta, lt, True)
     for p in range(na):
         i = act[p]
-        ap = beta[i] / (2.0 * w[i])
-        cp = beta[i] / (2.0 * kap[i])
-        pb = na + p
-        for q in range(m2):
-            H[p, q] += ap * H[pb, q]
-        for q in range(m2):
-            H[q, p] += ap * H[q, pb]
-        for q in range(m2):
-            H[pb, q] *= cp
-        for q in range(m2):
-            H[q, pb] *= cp
         gb = w[i] * lt[i]  # dPi/dbeta
-        H[p, p] -= gb * beta[i] / (4.0 * w[i] * w[i])
-        cross = gb * beta[i] / (4.0 * w[i] * kap[i])
-        H[p, pb] += cross
-        H[pb, p] += cross
-        H[pb, pb] -= gb * beta[i] / (4.0 * kap[i] * kap[i])
-        gv[p] = g[i] + gb * ap  # dPi/dw at fixed kap
-        gv[pb] = gb * cp  # dPi/dkap
+        gv[p] = g[i] + gb * beta[i] / (2.0 * w[i])  # dPi/dw at fixed kap
+        gv[na + p] = gb * beta[i] / (2.0 * kap[i])  # dPi/dkap
     for p in range(m2):
         d = H[p, p]
         dsc[p] = 1.0 / math.sqrt(d) if d > 0.0 else 1.0

@@ -461,27 +461,7 @@ def _factorise(w, kap, act, na, geo, grd, bh, cc, s3, gs, ls, hh, dsc, fac):
         hh[p, pb] = v
         hh[pb, p] = v
         hh[pb, pb] += 0.5 * wi * wi * s2 * inv_c + 2.0 * lat * wi
-    # chain rule to (w, kap): beta = sqrt(kap w) / h
-    for p in range(na):
-        i = act[p]
-        b = bh[p]
-        ap = b / (2.0 * w[i])
-        cp = b / (2.0 * kap[i])
-        pb = na + p
-        for q in range(m2):
-            hh[p, q] += ap * hh[pb, q]
-        for q in range(m2):
-            hh[q, p] += ap * hh[q, pb]
-        for q in range(m2):
-            hh[pb, q] *= cp
-        for q in range(m2):
-            hh[q, pb] *= cp
-        gb = w[i] * ls[p]
-        hh[p, p] -= gb * b / (4.0 * w[i] * w[i])
-        cross = gb * b / (4.0 * w[i] * kap[i])
-        hh[p, pb] += cross
-        hh[pb, p] += cross
-        hh[pb, pb] -= gb * b / (4.0 * kap[i] * kap[i])
+    _k._chain_rule(hh, w, kap, act, na, bh, ls, False)  # to (w, kap)
     for p in range(m2):
         d = hh[p, p]
         dsc[p] = 1.0 / math.sqrt(d) if d > 0.0 else 1.0
