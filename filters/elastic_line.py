@@ -661,13 +661,6 @@ class ElasticLineResult:
     message: str
 
 
-def _check_mode(mode) -> None:
-    if not isinstance(mode, str):
-        raise TypeError(f"mode must be a str ('load' or 'approach'), got {type(mode).__name__}")
-    if mode not in ("load", "approach"):
-        raise ValueError(f"mode must be 'load' or 'approach', got {mode!r}")
-
-
 def _span_resolution(scene, x, r, pos, opts: Options) -> float:
     """:func:`resolution_for` on the stretch the strips cover."""
     half = MAX_WINDOW * scene.semi_length
@@ -849,7 +842,7 @@ def solve(
     1.0
     """
     scene = v.scene(scene)
-    _check_mode(mode)
+    v.choice("mode", mode, ("load", "approach"))
     opts = Options(
         resolution=resolution,
         max_resolution=max_resolution,
@@ -1063,7 +1056,7 @@ def line_load(
     True
     """
     scene = v.scene(scene)
-    _check_mode(mode)
+    v.choice("mode", mode, ("load", "approach"))
     opts = Options(
         resolution=resolution,
         max_resolution=max_resolution,

@@ -268,10 +268,7 @@ def solve(
 def _solve(scene, x, r, positions, lateral, mode, window, *, extents: bool) -> MattressResult:
     """:func:`solve`; without ``extents`` the contact extent is not scanned (NaN)."""
     scene = v.scene(scene)
-    if not isinstance(mode, str):
-        raise TypeError(f"mode must be a str ('load' or 'approach'), got {type(mode).__name__}")
-    if mode not in ("load", "approach"):
-        raise ValueError(f"mode must be 'load' or 'approach', got {mode!r}")
+    v.choice("mode", mode, ("load", "approach"))
     window = Options(window=window).window
     x, r, dx, pos = _lines.prepare(
         scene, x, r, positions, lateral, window * scene.semi_length, note=f" (window = {window:g})"
