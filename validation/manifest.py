@@ -212,8 +212,7 @@ def _option_mismatches(directory: Path, declared: Iterable[Entry]) -> list[str]:
         except (json.JSONDecodeError, AttributeError):
             continue  # reported by validation.store.check
         wanted = cases.declared_options(e.case, e.model, e.level)
-        canon = lambda o: json.dumps(o, sort_keys=True, default=str)  # noqa: E731
-        if canon(stored) != canon(wanted):
+        if store._canonical(stored) != store._canonical(wanted):
             problems.append(
                 f"{e.stem}: made with options {stored}, the case declares {wanted} for "
                 f"level {e.level}: regenerate it with 'contact-filters reference generate "
