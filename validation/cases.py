@@ -266,11 +266,13 @@ def _fem_level_options(coverage: str) -> dict:
 
 def level_options(case: str, model: str, level: str) -> dict:
     """The options of ``model`` at ``level`` for ``case``: the case's own
-    (``Case.level_options``) or else :data:`LEVELS`.
+    (``Case.level_options``) or else :data:`LEVELS`. An unknown case, model or level
+    raises ValueError naming the allowed ones.
 
     >>> level_options("fig6_cr10", "boussinesq", "fine")
     {'resolution': 32.0}
     """
+    _plan(case, model, level)  # ValueError naming an unknown case, model or level
     c = CASES[case]
     return dict(c.level_options.get((model, level), LEVELS[model][level]))
 
