@@ -14,9 +14,9 @@ Cases (issue 5; seed Figs 5, 6, 8):
     f_ND from the lower edge of the 0.1 band to the upper edge of the 5 band, three
     log-equal steps per one-third-octave band (55 values): q on crest and trough at
     constant load, H = (q_crest - q_trough)/(2A). The finite-element reference takes
-    every value at CR 10 and 1 (the full coverage, :data:`FULL_FEM_CASES`: meshes that
-    follow the wavelength, :data:`FEM_LEVELS`) and the 28 up to 0.71 (the 0.1 to 0.63
-    bands) at CR 0.3, with its smooth solve on the same mesh subtracted; at CR 10 its finer
+    every value at CR 10, 1 and 0.3 (the full coverage, :data:`FULL_FEM_CASES`: meshes
+    that follow the wavelength, :data:`FEM_LEVELS`), with its smooth solve on the same
+    mesh subtracted; at CR 10 its finer
     level takes only the 8 values in the 0.63 and 1.0 bands, where it converges slowest
     (:data:`FIG6_FEM_FINER_BANDS`).
 ``dipped_25kN``, ``dipped_50kN``, ``dipped_100kN``
@@ -102,7 +102,7 @@ if FEM_COVERAGE not in FEM_COVERAGES:
 
 #: The cases whose finite-element files of the full coverage are stored (every level the
 #: manifest declares for them): these are declared with the full coverage by default.
-FULL_FEM_CASES: frozenset[str] = frozenset({"fig6_cr10", "fig6_cr1"})
+FULL_FEM_CASES: frozenset[str] = frozenset({"fig6_cr10", "fig6_cr1", "fig6_cr0p3"})
 
 
 def fem_coverage(case: str) -> str:

@@ -22,15 +22,15 @@ from validation import compare
 MODEL = "elastic_line"
 
 
-@pytest.mark.parametrize(("tag", "fem_bands"), [("10", 18), ("1", 18), ("0p3", 9)])
+@pytest.mark.parametrize(("tag", "fem_bands"), [("10", 18), ("1", 18), ("0p3", 18)])
 def test_fig6_bands_within_1_dB_of_the_reference(tag, fem_bands, refdir):
     """In every one-third-octave band of seed Fig. 6 (f_ND 0.1-5, 18 bands; curvature
     ratio 10, 1, 0.3) the elastic line's filter effect shall be within 1 dB (issue 17) of
-    the case's reference: the FE in the bands it holds converged (18 / 18 / 9 bands: CR 10
-    and 1 with the full coverage), the Boussinesq solver in the others. Measured max / RMS
-    band error: CR 10 0.40 / 0.13 dB (the 2.0 band; the Boussinesq solver itself 0.40 /
-    0.13 dB, in the 5.0 band), CR 1 0.43 / 0.14 dB (the 2.0 band; Boussinesq 0.27 /
-    0.07 dB), CR 0.3 0.096 / 0.034 dB (FE bands 0.003 dB); the mattress 0.24 / 0.10,
+    the case's reference: the FE in every band (18 / 18 / 18: the full coverage at all
+    three). Measured max / RMS band error: CR 10 0.40 / 0.13 dB (the 2.0 band; the
+    Boussinesq solver itself 0.40 / 0.13 dB, in the 5.0 band), CR 1 0.43 / 0.14 dB (the
+    2.0 band; Boussinesq 0.27 / 0.07 dB), CR 0.3 0.068 / 0.026 dB (the 5.0 band;
+    Boussinesq 0.028 / 0.011 dB); the mattress 0.24 / 0.10,
     0.39 / 0.22 and 3.77 / 2.54 dB."""
     b = compare.fig6_comparison(tag, MODEL, directory=refdir)
     err = b.error_dB

@@ -93,20 +93,22 @@ def test_full_levels_resolve_the_shortest_fig6_wavelength(full):
 
 def test_stored_coverage_is_the_default():
     """Without the switch the declarations shall be those of the stored files: the full
-    coverage for the cases in FULL_FEM_CASES (CR 10 and 1: every key, no unconverged
-    band), the stored subsets for the others (the Fig. 6 FE to f_ND = 0.71 at CR 0.3)."""
+    coverage for the cases in FULL_FEM_CASES (Fig. 6 at CR 10, 1 and 0.3: every key, no
+    unconverged band), the stored subsets for the others (the dipped joint's 25 positions
+    across the cusp, in 5 keys of 5 positions)."""
     env = {k: v for k, v in os.environ.items() if k != "CONTACT_FILTERS_FEM_COVERAGE"}
     probe = (
         "from validation import cases; k = lambda n: len(cases.CASES[n].keys_for('fem')); "
-        "print(cases.FEM_COVERAGE, k('fig6_cr10'), k('fig6_cr0p3'), "
-        "cases.fem_coverage('fig6_cr10'), cases.fem_coverage('fig6_cr0p3'), "
+        "print(cases.FEM_COVERAGE, k('fig6_cr10'), k('dipped_50kN'), "
+        "cases.fem_coverage('fig6_cr10'), cases.fem_coverage('dipped_50kN'), "
         "sorted(cases.FULL_FEM_CASES), cases.UNCONVERGED_BANDS)"
     )
     run = subprocess.run(
         [sys.executable, "-c", probe], env=env, capture_output=True, text=True, check=True
     )
-    assert run.stdout.split()[:5] == ["stored", "55", "28", "full", "stored"], run.stdout
-    assert run.stdout.strip().endswith("['fig6_cr1', 'fig6_cr10'] {'fem': {}}"), run.stdout
+    assert run.stdout.split()[:5] == ["stored", "55", "5", "full", "stored"], run.stdout
+    full = "['fig6_cr0p3', 'fig6_cr1', 'fig6_cr10'] {'fem': {}}"
+    assert run.stdout.strip().endswith(full), run.stdout
 
 
 def test_unknown_coverage_raises_naming_the_switch():
