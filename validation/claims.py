@@ -134,6 +134,17 @@ def geometric_lift(x, *, wheel_radius: float, depth: float = 3e-3, half_length: 
 
 
 # --- Fig. 6 -------------------------------------------------------------------------------
+def _within_every_band(c, limit_db: float, detail: str = "") -> Measured:
+    """The claim "within ``limit_db`` [dB] of the reference in every band" measured on the
+    band comparison ``c`` (:func:`validation.compare.fig6_comparison`)."""
+    return Measured(
+        c.max_error_dB,
+        f"largest band error {c.max_error_dB:.2f} dB (RMS {c.rms_error_dB:.2f} dB){detail}",
+        c.reference,
+        c.max_error_dB <= limit_db,
+    )
+
+
 @_claim(
     "fig6_mattress",
     "5.1, Fig. 6; 6",
@@ -143,13 +154,7 @@ def geometric_lift(x, *, wheel_radius: float, depth: float = 3e-3, half_length: 
 )
 def _fig6_mattress(directory):
     c = compare.fig6_comparison("10", "mattress", directory=directory)
-    return Measured(
-        c.max_error_dB,
-        f"largest band error {c.max_error_dB:.2f} dB (RMS {c.rms_error_dB:.2f} dB) over "
-        f"{c.centres.size} bands",
-        c.reference,
-        c.max_error_dB <= MATTRESS_DB,
-    )
+    return _within_every_band(c, MATTRESS_DB, f" over {c.centres.size} bands")
 
 
 @_claim(
@@ -160,12 +165,8 @@ def _fig6_mattress(directory):
     "within 4 dB in every band",
 )
 def _fig6_window(directory):
-    c = compare.fig6_comparison("10", "window", directory=directory)
-    return Measured(
-        c.max_error_dB,
-        f"largest band error {c.max_error_dB:.2f} dB (RMS {c.rms_error_dB:.2f} dB)",
-        c.reference,
-        c.max_error_dB <= WINDOW_DB,
+    return _within_every_band(
+        compare.fig6_comparison("10", "window", directory=directory), WINDOW_DB
     )
 
 
