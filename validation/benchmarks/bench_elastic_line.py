@@ -98,56 +98,51 @@ def dipped_speed(load: float, *, n_positions: int = 30, repeats: int = 3) -> dic
 
 
 @functools.cache
-def _stage_loop():
-    """The compiled stage loop (numba imported, and the kernel compiled, on first use)."""
+def _stage_functions():
+    """The compiled stage loop and the two force evaluations it times (numba imported, and
+    the kernels compiled, on first use).
+
+    ``loop(evaluate, data, xstart, speed, dt, nsteps, dqs, d0, out)`` makes four force
+    evaluations per step, as a classical Runge-Kutta loop makes them (stages at t,
+    t + dt/2 twice, t + dt); approach dqs (on the half-step grid) plus 10 % of d0 at
+    300 Hz, the stages a little apart. ``evaluate(x_c, delta, data) -> F`` is ``exact``
+    (the warm-started solve :func:`filters._elastic_line_kernels.force_at`, ``data`` =
+    (r, dx, kernel arguments)) or ``law`` (the time-domain law's kernel, ``data`` =
+    (r, params, work)).
+    """
     from numba import njit
 
     from filters import _elastic_line_kernels as kernels
+    from filters import _elastic_line_law as law_kernels
 
     force_at = kernels.force_at
+    force = law_kernels.elastic_line_force
 
     @njit(cache=True)
-    def loop(r, dx, xstart, speed, dt, nsteps, dqs, d0, args, out):
-        """Four force evaluations per step, as a classical Runge-Kutta loop makes them
-        (stages at t, t + dt/2 twice, t + dt); approach dqs (on the half-step grid) plus
-        10 % of d0 at 300 Hz, the stages a little apart."""
+    def exact(xc, d, data):
+        r, dx, args = data
+        f, fl = force_at(r, dx, xc, d, *args)
+        return f
+
+    @njit(cache=True)
+    def law(xc, d, data):
+        r, params, work = data
+        f, fl = force(xc, d, r, params, work)
+        return f
+
+    @njit(cache=True)
+    def loop(evaluate, data, xstart, speed, dt, nsteps, dqs, d0, out):
         m = 0
         for i in range(nsteps):
             for s, half in ((0, 0), (1, 1), (2, 1), (3, 2)):
                 t = (i + 0.5 * half) * dt
                 d = dqs[2 * i + half] + 0.1 * d0 * math.sin(2.0 * math.pi * 300.0 * t)
                 d += 1e-4 * d0 * s
-                f, fl = force_at(r, dx, xstart + speed * t, d, *args)
-                out[m] = f
+                out[m] = evaluate(xstart + speed * t, d, data)
                 m += 1
         return m
 
-    return loop
-
-
-@functools.cache
-def _law_loop():
-    """The same stage loop calling the time-domain law's kernel."""
-    from numba import njit
-
-    from filters import _elastic_line_law as law
-
-    force = law.elastic_line_force
-
-    @njit(cache=True)
-    def loop(r, xstart, speed, dt, nsteps, dqs, d0, params, work, out):
-        m = 0
-        for i in range(nsteps):
-            for s, half in ((0, 0), (1, 1), (2, 1), (3, 2)):
-                t = (i + 0.5 * half) * dt
-                d = dqs[2 * i + half] + 0.1 * d0 * math.sin(2.0 * math.pi * 300.0 * t)
-                d += 1e-4 * d0 * s
-                f, fl = force(xstart + speed * t, d, r, params, work)
-                out[m] = f
-                m += 1
-        return m
-
-    return loop
+    return loop, exact, law
 
 
 def time_domain_speed(
@@ -179,48 +174,44 @@ def time_domain_speed(
     ).approach
     tdc = elastic_line.TimeDomainContact(scene, c.x, c.r, resolution=res)
 
-    args = tdc.kernel_arguments()
     out = np.empty(4 * (steps + warmup))
     xs = x0 - c.x[0]
-    loop = _stage_loop()
-    loop(c.r, tdc.dx, xs, c.speed, dt, warmup, d_qs, scene.approach, args, out)
-    t0 = time.perf_counter()
-    m = loop(
-        c.r,
-        tdc.dx,
-        xs + c.speed * warmup * dt,
-        c.speed,
-        dt,
-        steps,
-        d_qs[2 * warmup :],
-        scene.approach,
-        args,
-        out,
-    )
-    per = (time.perf_counter() - t0) / m
+    loop, exact, law_force = _stage_functions()
+
+    def timed(evaluate, data, result, warmed=None) -> tuple[int, float]:
+        """Warm up over ``warmup`` steps, then time the next ``steps``: (evaluations,
+        seconds per evaluation); ``warmed()`` runs between the two."""
+        loop(evaluate, data, xs, c.speed, dt, warmup, d_qs, scene.approach, result)
+        if warmed is not None:
+            warmed()
+        t0 = time.perf_counter()
+        n = loop(
+            evaluate,
+            data,
+            xs + c.speed * warmup * dt,
+            c.speed,
+            dt,
+            steps,
+            d_qs[2 * warmup :],
+            scene.approach,
+            result,
+        )
+        return n, (time.perf_counter() - t0) / n
+
+    m, per = timed(exact, (c.r, tdc.dx, tdc.kernel_arguments()), out)
     # the time-domain law on the same evaluations (strips of the interaction's window)
     from filters import _elastic_line_law
 
     law = elastic_line.time_domain_law(scene, c.x, c.r, half_window=tdc.options.window * a)
-    law_loop = _law_loop()
     work = np.zeros(law.work_size)
     out_law = np.empty_like(out)
-    law_loop(c.r, xs, c.speed, dt, warmup, d_qs, scene.approach, law.params, work, out_law)
-    before = _elastic_line_law.counters(work)
-    t0 = time.perf_counter()
-    law_loop(
-        c.r,
-        xs + c.speed * warmup * dt,
-        c.speed,
-        dt,
-        steps,
-        d_qs[2 * warmup :],
-        scene.approach,
-        law.params,
-        work,
+    before = {}
+    _, per_law = timed(
+        law_force,
+        (c.r, law.params, work),
         out_law,
+        lambda: before.update(_elastic_line_law.counters(work)),
     )
-    per_law = (time.perf_counter() - t0) / m
     after = _elastic_line_law.counters(work)
     counts = {k: after[k] - before[k] for k in after if not k.startswith("largest")}
     return {
