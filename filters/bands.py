@@ -466,6 +466,12 @@ def band_wavenumber_edges(
     return _wavenumber_edges(axis, c, speed, semi_length)
 
 
+def _check_samples(x: np.ndarray) -> None:
+    """ValueError unless the grid ``x`` holds the 4 samples a band analysis needs."""
+    if x.size < 4:
+        raise ValueError(f"x needs at least 4 samples for a band analysis, got {x.size}")
+
+
 def _check_axis(axis, speed, semi_length) -> tuple[str, float | None, float | None]:
     axis = _choice("axis", axis, AXES)
     if axis == "frequency":
@@ -708,8 +714,7 @@ def resolved_centres(
     (0.251, 100.0, 27)
     """
     x, dx = v.uniform_grid("x", x)
-    if x.size < 4:
-        raise ValueError(f"x needs at least 4 samples for a band analysis, got {x.size}")
+    _check_samples(x)
     axis, speed, semi_length = _check_axis(axis, speed, semi_length)
     method = _check_method(method)
     return _ANALYSES[method](np.zeros(x.size), dx, axis, speed, semi_length).default_centres()
@@ -757,8 +762,7 @@ def band_mean_squares(
     axis, speed, semi_length = _check_axis(axis, speed, semi_length)
     method = _check_method(method)
     dynamic_range = _check_dynamic_range(dynamic_range)
-    if x.size < 4:
-        raise ValueError(f"x needs at least 4 samples for a band analysis, got {x.size}")
+    _check_samples(x)
     ana = _ANALYSES[method](r, dx, axis, speed, semi_length)
     c = _centres_for(ana, centres)
     ms = ana.mean_squares(c)
@@ -984,8 +988,7 @@ def filter_effect(
                 f"q must have the length of x ({x.size}) when positions is None, got {q.size}; "
                 "pass positions=... for q at a sub-grid of wheel-centre positions"
             )
-        if x.size < 4:
-            raise ValueError(f"x needs at least 4 samples for a band analysis, got {x.size}")
+        _check_samples(x)
         r_span, m = r, 1
     else:
         p = v.finite_array("positions", positions)
