@@ -472,20 +472,24 @@ def _check_samples(x: np.ndarray) -> None:
         raise ValueError(f"x needs at least 4 samples for a band analysis, got {x.size}")
 
 
+def _only_with(axis: str, wanted: str, name: str, value, need: str) -> float | None:
+    """``value`` checked > 0 where ``axis`` is ``wanted`` (``need``: its unit and use), and
+    refused (ValueError) with any other axis."""
+    if axis == wanted:
+        if value is None:
+            raise ValueError(f"axis={wanted!r} needs {name} {need}")
+        return v.positive(name, value)
+    if value is not None:
+        raise ValueError(f"{name} is only used with axis={wanted!r}, got axis={axis!r}")
+    return None
+
+
 def _check_axis(axis, speed, semi_length) -> tuple[str, float | None, float | None]:
     axis = _choice("axis", axis, AXES)
-    if axis == "frequency":
-        if speed is None:
-            raise ValueError("axis='frequency' needs speed [m/s] > 0 (f = speed / wavelength)")
-        speed = v.positive("speed", speed)
-    elif speed is not None:
-        raise ValueError(f"speed is only used with axis='frequency', got axis={axis!r}")
-    if axis == "f_nd":
-        if semi_length is None:
-            raise ValueError("axis='f_nd' needs semi_length [m] > 0 (f_ND = 2 a / wavelength)")
-        semi_length = v.positive("semi_length", semi_length)
-    elif semi_length is not None:
-        raise ValueError(f"semi_length is only used with axis='f_nd', got axis={axis!r}")
+    speed = _only_with(axis, "frequency", "speed", speed, "[m/s] > 0 (f = speed / wavelength)")
+    semi_length = _only_with(
+        axis, "f_nd", "semi_length", semi_length, "[m] > 0 (f_ND = 2 a / wavelength)"
+    )
     return axis, speed, semi_length
 
 
