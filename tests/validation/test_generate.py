@@ -202,10 +202,18 @@ def test_comm_goes_to_models_whose_options_take_it(monkeypatch):
 # --- under mpiexec --------------------------------------------------------------------------
 SCRIPT = textwrap.dedent(
     """
-    import sys
+    import dataclasses, sys, time
     from pathlib import Path
     from mpi4py import MPI
     from validation import cases
+    # the points take milliseconds: 20 ms more each (the values unchanged), and both ranks
+    # start together, so that a rank slowed by a loaded machine still gets some points
+    c = cases.CASES[{case!r}]
+    def compute(model, options, key):
+        time.sleep(0.02)
+        return c.compute(model, options, key)
+    cases.CASES[{case!r}] = dataclasses.replace(c, compute=compute)
+    MPI.COMM_WORLD.Barrier()
     path = cases.generate({case!r}, {model!r}, {level!r}, directory=Path(sys.argv[1]),
                           comm=MPI.COMM_WORLD, ranks_per_point=int(sys.argv[2]),
                           progress=False)
