@@ -21,8 +21,9 @@ Cases (issue 5; seed Figs 5, 6, 8):
     (:data:`FIG6_FEM_FINER_BANDS`).
 ``dipped_25kN``, ``dipped_50kN``, ``dipped_100kN``
     Dipped joint (Eq. 16, h = 3 mm, l = 0.5 m) at constant load: q across the whole
-    profile, |x_c| <= 0.55 m, spacing a/8. The finite-element reference takes the 25
-    positions across the cusp, every a/4 with |x_c| <= 3a.
+    profile, |x_c| <= 0.55 m, spacing a/8. The finite-element reference takes every
+    position at the loads stored with the full coverage (:data:`FULL_FEM_CASES`), else
+    the 25 positions across the cusp, every a/4 with |x_c| <= 3a.
 
 The finite-element coverage is declared twice, per case (:func:`fem_coverage`):
 ``"stored"``, the subsets above, and ``"full"``, the generation plan of issue 13: every key

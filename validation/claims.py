@@ -475,14 +475,16 @@ def _dipped_points(directory):
     for load in _LOADS:
         case = f"dipped_{load}kN"
         a = cases.CASES[case].scene.semi_length
+        half = cases.CASES[case].parameters["half_length_m"]
         fe, _ = compare._load(case, *first, Path(directory))
-        slope = np.abs(fe["x_c_m"]) >= a  # away from the cusp
+        # on the slopes: away from the cusp, inside the dip (|x| <= l; flat beyond)
+        slope = (np.abs(fe["x_c_m"]) >= a) & (np.abs(fe["x_c_m"]) <= half)
         lift = 1e6 * float(np.mean(fe["q_m"][slope] - fe["r_m"][slope]))
         glift = 1e6 * float(np.mean(geometric_lift(fe["x_c_m"][slope], wheel_radius=0.46)))
         off = {}
         for m in ("mattress", "window", "remington"):
             d = compare.dipped_point_comparison(load, m, directory=directory, reference=first)
-            sel = np.abs(d["x_c_m"]) >= a
+            sel = (np.abs(d["x_c_m"]) >= a) & (np.abs(d["x_c_m"]) <= half)
             off[m] = 1e6 * float(np.mean(d["error_m"][sel]))
             if m == "mattress":
                 ok &= float(np.max(np.abs(d["error_m"]))) * 1e6 <= DIPPED_POINT_UM

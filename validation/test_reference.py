@@ -12,14 +12,15 @@ magnitude better: banded filter effects within 0.3 dB (0.5 dB in the bands of a 
 dip, where the band level is below -15 dB and small absolute errors are large in dB),
 blocked forces within 0.2 %, smooth-Hertz load and approach within 1e-3 relative, and
 dipped-joint q within 3 um (0.1 % of the depth h = 3 mm) with its band filter effect
-within 0.5 dB (the band level needs the whole profile: not checked for the
-finite-element reference, which covers the 25 positions across the cusp).
+within 0.5 dB (the band level needs the whole profile: checked where the reference
+covers every position, not for a finite-element reference stored at the 25 positions
+across the cusp only).
 
 The second reference (Boussinesq) shall agree with the first (finite elements) on every
 point the finite elements cover, to the same tolerances: this is the evidence that the
-Boussinesq reference can stand in where the finite elements are not affordable (Fig. 6
-above the 1.25 band at curvature ratio 10 and above the 0.63 band at 1 and 0.3, the
-dipped joint away from the cusp).
+Boussinesq reference can stand in where the finite elements are not stored (a case
+declared with the stored coverage, :func:`validation.cases.fem_coverage`: the dipped
+joint away from the cusp).
 """
 
 import numpy as np
@@ -155,7 +156,8 @@ def test_boussinesq_agrees_with_the_finite_elements(case, refdir):
     shall agree with it within the convergence tolerances (module docstring): forces
     within 0.2 % (the FE issue asks 0.5 % where the slopes are small), band levels within
     0.3 dB (0.5 dB in dip bands; against the finest FE level stored in the band),
-    dipped-joint q within 3 um."""
+    dipped-joint q within 3 um and, where the finite elements hold the whole profile,
+    its band filter effect within 0.5 dB."""
     fe, _ = cases.load(case, *FIRST, directory=refdir)
     bq, _ = cases.load(case, *SECOND, directory=refdir)
     if case.startswith("fig5"):
@@ -180,6 +182,11 @@ def test_boussinesq_agrees_with_the_finite_elements(case, refdir):
             reference=FIRST,
         )
         assert d["max_error_m"] <= 3e-6, np.round(1e6 * d["error_m"], 3)
+        if compare.covers(case, FIRST[0]):
+            scene = cases.CASES[case].scene
+            _, lf = dipped_levels(fe, scene)
+            _, lb = dipped_levels(bq, scene)
+            assert np.nanmax(np.abs(lb - lf)) <= 0.5, np.round(lb - lf, 3)
 
 
 def _unconverged():
