@@ -103,7 +103,7 @@ if FEM_COVERAGE not in FEM_COVERAGES:
 
 #: The cases whose finite-element files of the full coverage are stored (every level the
 #: manifest declares for them): these are declared with the full coverage by default.
-FULL_FEM_CASES: frozenset[str] = frozenset({"fig6_cr10", "fig6_cr1", "fig6_cr0p3"})
+FULL_FEM_CASES: frozenset[str] = frozenset({"fig6_cr10", "fig6_cr1", "fig6_cr0p3", "dipped_25kN"})
 
 
 def fem_coverage(case: str) -> str:

@@ -475,22 +475,23 @@ def _dipped_points(directory):
     for load in _LOADS:
         case = f"dipped_{load}kN"
         a = cases.CASES[case].scene.semi_length
-        half = cases.CASES[case].parameters["half_length_m"]
         fe, _ = compare._load(case, *first, Path(directory))
-        # on the slopes: away from the cusp, inside the dip (|x| <= l; flat beyond)
-        slope = (np.abs(fe["x_c_m"]) >= a) & (np.abs(fe["x_c_m"]) <= half)
+        # on the slopes next to the cusp, a <= |x_c| <= 3a, where the lift is largest (the
+        # same stretch whatever the FE coverage: the stored subset spans |x_c| <= 3a)
+        near = cases.DIPPED_FEM_EXTENT * a * (1 + 1e-9)
+        slope = (np.abs(fe["x_c_m"]) >= a) & (np.abs(fe["x_c_m"]) <= near)
         lift = 1e6 * float(np.mean(fe["q_m"][slope] - fe["r_m"][slope]))
         glift = 1e6 * float(np.mean(geometric_lift(fe["x_c_m"][slope], wheel_radius=0.46)))
         off = {}
         for m in ("mattress", "window", "remington"):
             d = compare.dipped_point_comparison(load, m, directory=directory, reference=first)
-            sel = (np.abs(d["x_c_m"]) >= a) & (np.abs(d["x_c_m"]) <= half)
+            sel = (np.abs(d["x_c_m"]) >= a) & (np.abs(d["x_c_m"]) <= near)
             off[m] = 1e6 * float(np.mean(d["error_m"][sel]))
             if m == "mattress":
                 ok &= float(np.max(np.abs(d["error_m"]))) * 1e6 <= DIPPED_POINT_UM
         rows.append((load, lift, glift, off))
     text = "; ".join(
-        f"{p} kN: FE q - r {lift:.1f} um on the slopes (R s^2/2 = {g:.1f} um), mattress "
+        f"{p} kN: FE q - r {lift:.1f} um on the slopes by the cusp (R s^2/2 = {g:.1f} um), mattress "
         f"{o['mattress']:+.1f} um, window {o['window']:+.1f} um, Remington "
         f"{o['remington']:+.1f} um from the FE"
         for p, lift, g, o in rows

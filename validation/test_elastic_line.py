@@ -17,7 +17,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from validation import compare
+from validation import cases, compare
 
 MODEL = "elastic_line"
 
@@ -47,25 +47,34 @@ def test_fig6_bands_within_1_dB_of_the_reference(tag, fem_bands, refdir):
 def test_dipped_joint_bands_within_1_dB_of_the_reference(load_kn, refdir):
     """Dipped joint (seed Fig. 8, Eq. 16) at 25, 50 and 100 kN: the band level of q minus
     that of r over the whole profile (f_ND 0.1-4, 17 bands) shall be within 1 dB
-    (issue 17) of the reference's, the composite q (the FE at its 25 positions across the
-    cusp, the Boussinesq solver elsewhere). Measured max / RMS: 0.055 / 0.021,
-    0.060 / 0.021, 0.110 / 0.030 dB (mattress 8.27 / 3.12, 8.63 / 3.53, 9.87 / 3.65)."""
+    (issue 17) of the reference's: the FE's q at every position where the case is stored
+    with the full FE coverage (:func:`validation.cases.fem_coverage`), else the composite
+    (the FE at its 25 positions across the cusp, the Boussinesq solver elsewhere).
+    Measured max / RMS: 25 kN (the FE at all 2089 positions) 0.029 / 0.009 dB;
+    50 and 100 kN (the composite) 0.060 / 0.021 and 0.110 / 0.030 dB (mattress
+    8.33 / 3.13, 8.63 / 3.53, 9.87 / 3.65 dB)."""
     b = compare.fig8_comparison(load_kn, MODEL, directory=refdir)
     err = b.error_dB
     assert err.size == 17 and np.all(np.isfinite(err)), b.centres
-    assert set(b.sources) == {"fem/fine+boussinesq/fine"}, set(b.sources)
+    full = cases.fem_coverage(f"dipped_{load_kn}kN") == "full"
+    assert set(b.sources) == {"fem/fine" if full else "fem/fine+boussinesq/fine"}, b.sources
     worst = int(np.argmax(np.abs(err)))
     assert np.max(np.abs(err)) < 1.0, f"{err[worst]:+.3f} dB in the {b.centres[worst]:.2g} band"
 
 
 @pytest.mark.parametrize("load_kn", [25, 50, 100])
 def test_dipped_joint_q_within_3_um_of_the_fe(load_kn, refdir):
-    """At every stored FE position of the dipped joint (25 across the cusp, where the
-    contact splits and the slopes lift the wheel by R s^2/2 = 31-32 um) the elastic
-    line's q shall be within 3 um of the FE's (issue 17). Measured max |q - q_FE|:
-    0.010 / 0.026 / 0.032 um at 25 / 50 / 100 kN (mattress 16.2 / 16.1 / 16.0 um)."""
+    """At every stored FE position of the dipped joint (every position of the case with
+    the full FE coverage, else the 25 across the cusp, where the contact splits and the
+    slopes lift the wheel by R s^2/2 = 31-32 um) the elastic line's q shall be within
+    3 um of the FE's (issue 17). Measured max |q - q_FE|: 0.012 um at all 2089
+    positions at 25 kN, 0.026 / 0.032 um at the 25 cusp positions at 50 / 100 kN
+    (mattress 16.2 / 16.1 / 16.0 um)."""
     p = compare.dipped_point_comparison(load_kn, MODEL, directory=refdir, reference=("fem", "fine"))
-    assert p["x_c_m"].size == 25, p["x_c_m"].size
+    case = f"dipped_{load_kn}kN"
+    full = cases.fem_coverage(case) == "full"
+    stored = cases.CASES[case].parameters["positions"] if full else 25
+    assert p["x_c_m"].size == stored, p["x_c_m"].size
     assert set(p["sources"]) == {"fem/fine"}
     i = int(np.argmax(np.abs(p["error_m"])))
     assert p["max_error_m"] < 3e-6, (

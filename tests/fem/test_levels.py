@@ -91,24 +91,38 @@ def test_full_levels_resolve_the_shortest_fig6_wavelength(full):
         assert depth == pytest.approx(0.5, rel=1e-2), (level, depth)
 
 
+#: The cases whose full finite-element files are stored (validation/reference).
+STORED_FULL = ["dipped_25kN", "fig6_cr0p3", "fig6_cr1", "fig6_cr10"]
+
+
 def test_stored_coverage_is_the_default():
     """Without the switch the declarations shall be those of the stored files: the full
     coverage for the cases in FULL_FEM_CASES (Fig. 6 at CR 10, 1 and 0.3: every key, no
-    unconverged band), the stored subsets for the others (the dipped joint's 25 positions
-    across the cusp, in 5 keys of 5 positions)."""
+    unconverged band; the dipped joint at the loads stored in full: every position), the
+    stored subsets for the others (the dipped joint's 25 positions across the cusp, in 5
+    keys of 5 positions)."""
     env = {k: v for k, v in os.environ.items() if k != "CONTACT_FILTERS_FEM_COVERAGE"}
     probe = (
-        "from validation import cases; k = lambda n: len(cases.CASES[n].keys_for('fem')); "
-        "print(cases.FEM_COVERAGE, k('fig6_cr10'), k('dipped_50kN'), "
-        "cases.fem_coverage('fig6_cr10'), cases.fem_coverage('dipped_50kN'), "
-        "sorted(cases.FULL_FEM_CASES), cases.UNCONVERGED_BANDS)"
+        "import json; from validation import cases; "
+        "names = [n for n in cases.CASES if n.startswith(('fig6', 'dipped'))]; "
+        "print(json.dumps({'coverage': cases.FEM_COVERAGE, "
+        "'full': sorted(cases.FULL_FEM_CASES), 'unconverged': cases.UNCONVERGED_BANDS, "
+        "'cases': {n: [cases.fem_coverage(n), len(cases.CASES[n].keys_for('fem')), "
+        "len(cases.CASES[n].keys)] for n in names}}))"
     )
     run = subprocess.run(
         [sys.executable, "-c", probe], env=env, capture_output=True, text=True, check=True
     )
-    assert run.stdout.split()[:5] == ["stored", "55", "5", "full", "stored"], run.stdout
-    full = "['fig6_cr0p3', 'fig6_cr1', 'fig6_cr10'] {'fem': {}}"
-    assert run.stdout.strip().endswith(full), run.stdout
+    got = json.loads(run.stdout)
+    assert got["coverage"] == "stored" and got["unconverged"] == {"fem": {}}, got
+    assert got["full"] == STORED_FULL, got["full"]
+    for name, (coverage, fem_keys, keys) in got["cases"].items():
+        if name in STORED_FULL:
+            assert (coverage, fem_keys) == ("full", keys), (name, coverage, fem_keys, keys)
+        elif name.startswith("dipped"):
+            assert (coverage, fem_keys) == ("stored", 5), (name, coverage, fem_keys)
+        else:
+            raise AssertionError(f"{name}: a Fig. 6 case not stored in full")
 
 
 def test_unknown_coverage_raises_naming_the_switch():
