@@ -491,8 +491,8 @@ def _dipped_points(directory):
                 ok &= float(np.max(np.abs(d["error_m"]))) * 1e6 <= DIPPED_POINT_UM
         rows.append((load, lift, glift, off))
     text = "; ".join(
-        f"{p} kN: FE q - r {lift:.1f} um on the slopes by the cusp (R s^2/2 = {g:.1f} um), mattress "
-        f"{o['mattress']:+.1f} um, window {o['window']:+.1f} um, Remington "
+        f"{p} kN: FE q - r {lift:.1f} um on the slopes by the cusp (R s^2/2 = {g:.1f} um), "
+        f"mattress {o['mattress']:+.1f} um, window {o['window']:+.1f} um, Remington "
         f"{o['remington']:+.1f} um from the FE"
         for p, lift, g, o in rows
     )
