@@ -344,11 +344,19 @@ def register(
         "interpolation with or without it (a message says so) [--profile only]",
     )
     _shape_option(
-        f, "--wavelength", positive("m"), "cosine wavelength [m] > 0 (default 3a)", "cosine"
+        f,
+        "--wavelength",
+        quantity("length"),
+        "cosine wavelength [m] > 0, or with a unit (20mm) (default 3a)",
+        "cosine",
     )
     amp = f.add_mutually_exclusive_group()
     _shape_option(
-        amp, "--amplitude", positive("m"), "cosine amplitude [m] > 0 (default 10e-6)", "cosine"
+        amp,
+        "--amplitude",
+        quantity("length"),
+        "cosine amplitude [m] > 0, or with a unit (10um) (default 10e-6)",
+        "cosine",
     )
     _shape_option(
         amp,
@@ -358,13 +366,17 @@ def register(
         "cosine",
     )
     _shape_option(
-        f, "--depth", positive("m"), "dipped joint depth h [m] > 0 (default 3e-3)", "dipped"
+        f,
+        "--depth",
+        quantity("length"),
+        "dipped joint depth h [m] > 0, or with a unit (3mm) (default 3e-3)",
+        "dipped",
     )
     _shape_option(
         f,
         "--half-length",
-        positive("m"),
-        "dipped joint half length l [m] > 0 (default 0.5)",
+        quantity("length"),
+        "dipped joint half length l [m] > 0, or with a unit (500mm) (default 0.5)",
         "dipped",
     )
     _shape_option(
@@ -378,12 +390,16 @@ def register(
     _shape_option(
         f,
         "--length",
-        positive("m"),
-        "length of a generated profile [m] > 0 (default 1.2)",
+        quantity("length"),
+        "length of a generated profile [m] > 0, or with a unit (1.2m) (default 1.2)",
         "cosine, random",
     )
     _shape_option(
-        f, "--dx", positive("m"), "sampling of a generated profile [m] > 0, at most a/10", ""
+        f,
+        "--dx",
+        quantity("length"),
+        "sampling of a generated profile [m] > 0, or with a unit (0.1mm), at most a/10",
+        "",
     )
     f.add_argument(
         "--models",
@@ -864,9 +880,9 @@ def _add_measured(sub, plot, select) -> None:
     )
     p.add_argument(
         "--margin",
-        type=positive("m"),
+        type=quantity("length"),
         metavar="M",
-        help="skip this length at each profile end [m] > 0 (default 4 a)",
+        help="skip this length at each profile end [m] > 0, or with a unit (20mm) (default 4 a)",
     )
     p.add_argument(
         "--boussinesq-step",

@@ -253,6 +253,18 @@ def test_speed_is_given_the_same_way_in_filter_and_measured(tmp_path, cosine_lin
     assert c.size > 5
 
 
+def test_profile_lengths_take_a_unit_in_filter(tmp_path):
+    """The generated profile's lengths (``--wavelength 20mm --amplitude 10um --length
+    500mm --dx 0.1mm``) shall give the same file as the same values in bare metres."""
+    argv = ["filter", "--shape", "cosine", "--models", "window"]
+    units = ["--wavelength", "20mm", "--amplitude", "10um", "--length", "500mm", "--dx", "0.1mm"]
+    bare = ["--wavelength", "0.02", "--amplitude", "1e-5", "--length", "0.5", "--dx", "1e-4"]
+    assert run([*argv, *units, "--out", str(tmp_path / "a")]) == 0
+    assert run([*argv, *bare, "--out", str(tmp_path / "b")]) == 0
+    a, b = ((tmp_path / o / "filter_effect.csv").read_text() for o in "ab")
+    assert a == b and a.count("\n") > 5
+
+
 # --- coarse trolley files (issue 14 item 4) -------------------------------------------------
 
 
