@@ -60,6 +60,13 @@ def register(subparsers) -> None:
         help="set aside a checkpoint made by other code and start afresh (a resume after "
         "a code change is refused otherwise)",
     )
+    gen.add_argument(
+        "--missing",
+        action="store_true",
+        help="skip the files already stored as 'reference check' accepts them (sound, "
+        "made at the declared options; older code too): run an interrupted job list "
+        "again as it is and only what is not done is computed",
+    )
     gen.add_argument("--no-progress", action="store_true", help="no progress bars")
     gen.add_argument("--directory", type=Path, help="output folder (default validation/reference)")
     chk = ref_sub.add_parser("check", help="verify stored files (schema, checksum)")
@@ -103,5 +110,7 @@ def _cmd_reference(args: argparse.Namespace, *, parser: argparse.ArgumentParser)
         restart=args.restart,
         progress=not args.no_progress,
         written=lambda p: print(f"contact-filters: wrote {p}", file=sys.stderr),
+        missing_only=args.missing,
+        kept=lambda p: print(f"contact-filters: kept {p} (stored and sound)", file=sys.stderr),
     )
     return 0

@@ -114,6 +114,8 @@ def generate(
     restart: bool = False,
     progress: bool = True,
     written: Callable[[Path], None] | None = None,
+    missing_only: bool = False,
+    kept: Callable[[Path], None] | None = None,
 ) -> list[Path]:
     """Generate the declared files of the selection (:func:`plan`), one after the other
     (:func:`validation.cases.generate`, resumable).
@@ -132,11 +134,21 @@ def generate(
     written : callable or None
         Called with each file's path once it is written, on rank 0 only (e.g. to print
         it).
+    missing_only : bool
+        Skip a file already stored as :func:`check` accepts it (both files present,
+        checksums sound, made at the options its level declares), so that a job list
+        interrupted part-way is run again as it is: finished files kept, the
+        interrupted one resumed from its checkpoint, the others computed. A file made
+        by older code is kept too (the code version is not compared: any edit of
+        ``validation/cases.py`` changes the finite elements' code version); name it
+        without ``missing_only`` to make it again.
+    kept : callable or None
+        Called with the path of each file skipped by ``missing_only``, on rank 0 only.
 
     Returns
     -------
     list of Path
-        The CSV files written (on every rank).
+        The CSV files written (on every rank; with ``missing_only`` not those kept).
     """
     from .parallel import world
 
@@ -147,6 +159,10 @@ def generate(
         comm = world()
     paths = []
     for e in todo:
+        if missing_only and _stored_sound(Path(directory), e):
+            if kept is not None and (comm is None or comm.rank == 0):
+                kept(Path(directory) / f"{e.stem}.csv")
+            continue
         path = cases.generate(
             e.case,
             e.model,
@@ -196,6 +212,17 @@ class CheckResult:
             f"checked {self.checked} stored files in {self.directory} against "
             f"{self.declared} declared reference files: {verdict}"
         )
+
+
+def _stored_sound(directory: Path, e: Entry) -> bool:
+    """True when ``e``'s files are in ``directory`` as :func:`check` accepts them: both
+    present, sound (:func:`validation.store.check`) and made at the declared options."""
+    if not all((directory / f"{e.stem}{s}").exists() for s in (".csv", ".json")):
+        return False
+    schema = {e.stem: cases.schema(e.case)}
+    return not store.check([e.stem], directory=directory, schemas=schema) and not (
+        _option_mismatches(directory, [e])
+    )
 
 
 def _option_mismatches(directory: Path, declared: Iterable[Entry]) -> list[str]:

@@ -194,3 +194,37 @@ def test_generate_writes_the_declared_selection(tmp_path):
     problems = manifest.check(tmp_path).problems
     assert problems and all("declared stored but" in p for p in problems)  # only the others
     assert not [p for p in problems if p.startswith("hertz_smooth__mattress__default")]
+
+
+def test_missing_only_keeps_sound_files_and_makes_the_others(tmp_path):
+    """``generate(missing_only=True)`` (``reference generate --missing``) shall keep a file
+    stored and sound (not written again: same bytes, same modification time, reported as
+    kept) and make one that is absent or fails its checksum."""
+    d = tmp_path / "ref"
+    d.mkdir()
+    sel = (["fig6_cr10", "fig6_cr1"], ["mattress"], None)
+    first = manifest.generate(*sel, directory=d, progress=False)
+    assert [p.name for p in first] == [
+        "fig6_cr10__mattress__default.csv",
+        "fig6_cr1__mattress__default.csv",
+    ]
+    keep, redo = first
+    stamp = keep.stat().st_mtime_ns
+    values, _ = store.read(redo.stem, directory=d)
+    redo.write_text(redo.read_text().replace(",", ", ", 1))  # damaged: its checksum fails
+    written, kept = [], []
+    again = manifest.generate(
+        *sel,
+        directory=d,
+        progress=False,
+        written=written.append,
+        missing_only=True,
+        kept=kept.append,
+    )
+    assert kept == [keep] and written == again == [redo]
+    assert keep.stat().st_mtime_ns == stamp
+    again_values, _ = store.read(redo.stem, directory=d)
+    for name in values:  # the same numbers (the per-point wall times aside)
+        if name != "wall_time_s":
+            assert (again_values[name] == values[name]).all(), name
+    assert store.check(directory=d) == []
