@@ -344,6 +344,7 @@ def polonsky_keer(
     fresh = True  # u was computed by a full convolution of p
     since_full = 0
     residual = math.inf
+    stalled = False
     it = 0
     for it in range(1, max_iter + 1):
         u_max = 1.0 if g_scale is not None else max(float(np.max(np.abs(u))), 1e-300)
@@ -378,7 +379,21 @@ def polonsky_keer(
         r = conv(t)
         r_mean, num, den = _project(r, t, g, p, w, load_control)
         if den <= 0.0:
-            break
+            # No descent direction on the contact: under load control a contact of one
+            # stored cell has nothing left after the zero-mean projection. The cells
+            # that penetrate outside it enter with the local compliance step -g / K_00,
+            # the load is restored, and the conjugate gradient restarts from a fresh
+            # convolution; with none penetrating the state stands as it is.
+            entering = (p <= 0.0) & (g < 0.0)
+            if not np.any(entering):
+                stalled = True
+                break
+            p[entering] = -g[entering] / float(conv.quadrant[0, 0])
+            if load_control:
+                p *= load / (float(np.sum(w * p)) * cell_area)
+            u = conv(p)
+            fresh, since_full, conj = True, 0, False
+            continue
         tau = num / den
         n_changed, overlap = _update(p, t, g, tau, dp_idx, dp_val)
         changed = n_changed > 0
@@ -406,8 +421,8 @@ def polonsky_keer(
     msg = (
         f"converged in {it} iterations, residual {residual:.3e} <= {tol:g}"
         if success
-        else f"not converged after {min(it, max_iter)} iterations: residual {residual:.3e} > "
-        f"tolerance {tol:g}"
+        else f"{'stalled (no descent direction on the contact)' if stalled else 'not converged'}"
+        f" after {min(it, max_iter)} iterations: residual {residual:.3e} > tolerance {tol:g}"
     )
     return PKResult(p, u, g, delta, total, min(it, max_iter), residual, success, msg)
 

@@ -295,6 +295,33 @@ def test_grid_grows_when_contact_reaches_edge():
 
 
 # ------------------------------------------------------------------ bad input
+def test_one_cell_contact_under_load_control_does_not_stall():
+    """Load control from a contact of one stored cell (a coarse grid on the trough of a
+    cosine, CR 1, f_ND 0.447, resolution 4: the zero-mean projection leaves no descent
+    direction) shall go on by letting the penetrating cells enter, not stop after one
+    iteration with a ConvergenceError as it did; H within 1 % of resolution 32's (the
+    coarse grid's own error is about 0.3 % here)."""
+    from filters import analysis, roughness
+
+    scene = Scene(wheel_radius=0.46, approach=40e-6)
+    lam = 2 * scene.semi_length / 0.44668359215096326
+    amp = roughness.amplitude_for_curvature_ratio(
+        wavelength=lam, curvature_ratio=1.0, wheel_radius=0.46
+    )
+    h = {}
+    for res in (4.0, 32.0):
+        crest, trough = analysis.cosine_response(
+            scene,
+            "boussinesq",
+            wavelength=lam,
+            amplitude=amp,
+            question="load",
+            options={"resolution": res},
+        )
+        h[res] = (crest - trough) / (2 * amp)
+    assert h[4.0] == pytest.approx(h[32.0], rel=1e-2)
+
+
 def test_bad_inputs():
     """Bad inputs shall raise before any work, naming the parameter and the remedy."""
     s, x = _profile()
