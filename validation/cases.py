@@ -103,7 +103,9 @@ if FEM_COVERAGE not in FEM_COVERAGES:
 
 #: The cases whose finite-element files of the full coverage are stored (every level the
 #: manifest declares for them): these are declared with the full coverage by default.
-FULL_FEM_CASES: frozenset[str] = frozenset({"fig6_cr10", "fig6_cr1", "fig6_cr0p3", "dipped_25kN"})
+FULL_FEM_CASES: frozenset[str] = frozenset(
+    {"fig6_cr10", "fig6_cr1", "fig6_cr0p3", "dipped_25kN", "dipped_50kN"}
+)
 
 
 def fem_coverage(case: str) -> str:
@@ -283,8 +285,9 @@ def declared_options(case: str, model: str, level: str) -> dict:
     its sidecar's parameters): the case's options for the model, then the level's
     (:func:`level_options`).
 
-    >>> declared_options("dipped_50kN", "fem", "fine")
-    {'group_span': 1.0, 'resolution': 6.0}
+    >>> o = declared_options("fig6_cr1", "fem", "coarse")  # the case's, then the level's
+    >>> [o[k] for k in ("smooth_offset", "load_rtol", "resolution", "per_wavelength")]
+    [True, 1e-07, 6.0, 6.0]
     """
     return _plan(case, model, level)[1]
 

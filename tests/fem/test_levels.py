@@ -92,7 +92,7 @@ def test_full_levels_resolve_the_shortest_fig6_wavelength(full):
 
 
 #: The cases whose full finite-element files are stored (validation/reference).
-STORED_FULL = ["dipped_25kN", "fig6_cr0p3", "fig6_cr1", "fig6_cr10"]
+STORED_FULL = ["dipped_25kN", "dipped_50kN", "fig6_cr0p3", "fig6_cr1", "fig6_cr10"]
 
 
 def test_stored_coverage_is_the_default():

@@ -105,16 +105,16 @@ def test_a_file_made_at_other_options_is_reported(refcopy):
     sidecar is sealed again (its checksums sound)."""
     import json
 
-    path = refcopy / "dipped_50kN__fem__coarse.json"
+    path = refcopy / "fig6_cr1__fem__coarse.json"
     meta = json.loads(path.read_text())
-    meta["parameters"]["options"]["resolution"] = 6.0  # the fine level's
+    meta["parameters"]["options"]["resolution"] = 8.0  # the fine level's
     path.write_bytes(store._sealed(meta))
-    assert store.check(["dipped_50kN__fem__coarse"], directory=refcopy) == []
+    assert store.check(["fig6_cr1__fem__coarse"], directory=refcopy) == []
     problems = manifest.check(refcopy).problems
     assert len(problems) == 1, problems
-    assert problems[0].startswith("dipped_50kN__fem__coarse: made with options {")
-    assert "'resolution': 6.0" in problems[0] and "'resolution': 4.0" in problems[0]
-    assert "--case dipped_50kN --model fem --level coarse'" in problems[0]
+    assert problems[0].startswith("fig6_cr1__fem__coarse: made with options {")
+    assert "'resolution': 8.0" in problems[0] and "'resolution': 6.0" in problems[0]
+    assert "--case fig6_cr1 --model fem --level coarse'" in problems[0]
 
 
 def test_plan_selects_declared_files_only():
