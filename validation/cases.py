@@ -16,9 +16,8 @@ Cases (issue 5; seed Figs 5, 6, 8):
     constant load, H = (q_crest - q_trough)/(2A). The finite-element reference takes
     every value at CR 10, 1 and 0.3 (the full coverage, :data:`FULL_FEM_CASES`: meshes
     that follow the wavelength, :data:`FEM_LEVELS`), with its smooth solve on the same
-    mesh subtracted; at CR 10 its finer
-    level takes only the 8 values in the 0.63 and 1.0 bands, where it converges slowest
-    (:data:`FIG6_FEM_FINER_BANDS`).
+    mesh subtracted; at CR 10 its finer level takes only the 8 values in the 0.63 and 1.0
+    bands, where it converges slowest (:data:`FIG6_FEM_FINER_BANDS`).
 ``dipped_25kN``, ``dipped_50kN``, ``dipped_100kN``
     Dipped joint (Eq. 16, h = 3 mm, l = 0.5 m) at constant load: q across the whole
     profile, |x_c| <= 0.55 m, spacing a/8. The finite-element reference takes every

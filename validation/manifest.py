@@ -157,10 +157,11 @@ def generate(
         if comm != "auto":
             raise ValueError(f"comm must be 'auto', an MPI communicator or None, got {comm!r}")
         comm = world()
+    root = comm is None or comm.rank == 0
     paths = []
     for e in todo:
         if missing_only and _stored_sound(Path(directory), e):
-            if kept is not None and (comm is None or comm.rank == 0):
+            if kept is not None and root:
                 kept(Path(directory) / f"{e.stem}.csv")
             continue
         path = cases.generate(
@@ -174,7 +175,7 @@ def generate(
             restart=restart,
         )
         paths.append(path)
-        if written is not None and (comm is None or comm.rank == 0):
+        if written is not None and root:
             written(path)
     return paths
 
