@@ -116,6 +116,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from . import _validate as v
+from ._calls import same_call_as
 
 __all__ = [
     "AXES",
@@ -774,17 +775,8 @@ def band_mean_squares(
     return c, ms
 
 
-def band_levels(
-    x: ArrayLike,
-    r: ArrayLike,
-    *,
-    axis: str = "wavelength",
-    speed: float | None = None,
-    semi_length: float | None = None,
-    centres: ArrayLike | None = None,
-    method: str = DEFAULT_METHOD,
-    dynamic_range: float | None = None,
-) -> tuple[np.ndarray, np.ndarray]:
+@same_call_as(band_mean_squares)
+def band_levels(x: ArrayLike, r: ArrayLike, **keywords) -> tuple[np.ndarray, np.ndarray]:
     """One-third-octave band levels of a roughness profile [dB re 1 um].
 
     ``L = 10 log10(ms / (1 um)^2)`` with ``ms`` the band mean square of
@@ -853,16 +845,7 @@ def band_levels(
     >>> band_levels(x, r, centres=[0.1])[1].tolist()
     [nan]
     """
-    c, ms = band_mean_squares(
-        x,
-        r,
-        axis=axis,
-        speed=speed,
-        semi_length=semi_length,
-        centres=centres,
-        method=method,
-        dynamic_range=dynamic_range,
-    )
+    c, ms = band_mean_squares(x, r, **keywords)
     return c, _level(ms)
 
 

@@ -53,6 +53,7 @@ import numpy as np
 
 from . import _validate as v
 from ._boussinesq_core import Convolver, love_rectangle, polonsky_keer
+from ._calls import same_call_as
 from .errors import ContactEdgeError, ConvergenceError
 from .scene import Scene
 
@@ -978,19 +979,8 @@ def equivalent_roughness(
     ).equivalent_roughness
 
 
-def blocked_force(
-    scene: Scene,
-    x,
-    r,
-    *,
-    positions=None,
-    lateral=None,
-    resolution: float = DEFAULT_RESOLUTION,
-    window: float = DEFAULT_WINDOW,
-    tol: float = 1e-8,
-    max_iter: int = 2000,
-    workers: int | None = None,
-) -> np.ndarray:
+@same_call_as(equivalent_roughness)
+def blocked_force(scene: Scene, x, r, **keywords) -> np.ndarray:
     """Blocked force F(x_c) [N]: total force with the wheel held at delta0.
 
     Its equivalent roughness is (F - P0)/K. Parameters as :func:`sweep`.
@@ -1016,16 +1006,4 @@ def blocked_force(
     >>> round(float(f[0]) / 1e3, 2)
     26.4
     """
-    return sweep(
-        scene,
-        x,
-        r,
-        positions=positions,
-        lateral=lateral,
-        mode="approach",
-        resolution=resolution,
-        window=window,
-        tol=tol,
-        max_iter=max_iter,
-        workers=workers,
-    ).load
+    return sweep(scene, x, r, mode="approach", **keywords).load

@@ -82,6 +82,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _validate as v
+from ._calls import same_call_as
 from ._dprs_kernels import sweep as _sweep
 from .errors import ContactEdgeError, ConvergenceError, ResolutionError
 from .scene import Scene
@@ -590,16 +591,8 @@ def equivalent_roughness(
     return scene.approach - res.approach
 
 
-def blocked_force(
-    scene: Scene,
-    x,
-    r,
-    *,
-    positions=None,
-    lateral=None,
-    window: float = DEFAULT_WINDOW,
-    lateral_step: float | None = None,
-) -> np.ndarray:
+@same_call_as(equivalent_roughness)
+def blocked_force(scene: Scene, x, r, **keywords) -> np.ndarray:
     """Blocked force of the 3-D DPRS: total force [N] with the wheel held at delta0.
 
     Note the bed's linearised stiffness is (4/3) K (module docstring): (F - P0)/K has a
@@ -638,14 +631,4 @@ def blocked_force(
     >>> bool(abs((f[0] - 50e3) / (w.linearised_stiffness * 1e-6) - 1) < 0.03)
     True
     """
-    res = solve(
-        scene,
-        x,
-        r,
-        positions=positions,
-        lateral=lateral,
-        mode="approach",
-        window=window,
-        lateral_step=lateral_step,
-    )
-    return res.force
+    return solve(scene, x, r, mode="approach", **keywords).force

@@ -129,6 +129,7 @@ import numpy as np
 from . import _elastic_line_kernels as _k
 from . import _lines
 from . import _validate as v
+from ._calls import same_call_as
 from .errors import ContactEdgeError, ConvergenceError
 from .scene import Scene
 
@@ -769,6 +770,20 @@ def _run(scene, x, r, dx, pos, mode, opts: Options) -> ElasticLineResult:
     )
 
 
+def _check_call(scene, mode, resolution, max_resolution, window, tol, max_iter):
+    """The checks of :func:`solve` and :func:`line_load`: ``(scene, Options)``."""
+    scene = v.scene(scene)
+    v.choice("mode", mode, ("load", "approach"))
+    opts = Options(
+        resolution=resolution,
+        max_resolution=max_resolution,
+        window=window,
+        tol=tol,
+        max_iter=max_iter,
+    )
+    return scene, opts
+
+
 def solve(
     scene: Scene,
     x,
@@ -841,15 +856,7 @@ def solve(
     >>> round(float(res.contact_end[0] / s.semi_length), 3)
     1.0
     """
-    scene = v.scene(scene)
-    v.choice("mode", mode, ("load", "approach"))
-    opts = Options(
-        resolution=resolution,
-        max_resolution=max_resolution,
-        window=window,
-        tol=tol,
-        max_iter=max_iter,
-    )
+    scene, opts = _check_call(scene, mode, resolution, max_resolution, window, tol, max_iter)
     x, r, dx, pos = _lines.prepare(
         scene,
         x,
@@ -924,31 +931,16 @@ def equivalent_roughness(
     ).q
 
 
-def blocked_force(
-    scene: Scene,
-    x,
-    r,
-    *,
-    positions=None,
-    lateral=None,
-    resolution: float = DEFAULT_RESOLUTION,
-    max_resolution: float = DEFAULT_MAX_RESOLUTION,
-    window: float = DEFAULT_WINDOW,
-    tol: float = 1e-8,
-    max_iter: int = 60,
-) -> np.ndarray:
+@same_call_as(equivalent_roughness)
+def blocked_force(scene: Scene, x, r, **keywords) -> np.ndarray:
     """Blocked force F(x_c) [N]: total force with the wheel held at delta0.
 
     Its equivalent roughness is (F - P0) / K.
 
     Parameters
     ----------
-    scene : Scene
-        Wheel/rail scene.
-    x, r, positions, lateral
-        As :func:`solve`.
-    resolution, max_resolution, window, tol, max_iter
-        As :class:`Options`.
+    scene, x, r, positions, lateral, resolution, max_resolution, window, tol, max_iter
+        As :func:`equivalent_roughness` (the same call).
 
     Returns
     -------
@@ -969,19 +961,7 @@ def blocked_force(
     >>> blocked_force(s, x, np.full(x.size, -1e-4), positions=[0.0]).tolist()
     [0.0]
     """
-    return solve(
-        scene,
-        x,
-        r,
-        positions=positions,
-        lateral=lateral,
-        mode="approach",
-        resolution=resolution,
-        max_resolution=max_resolution,
-        window=window,
-        tol=tol,
-        max_iter=max_iter,
-    ).force
+    return solve(scene, x, r, mode="approach", **keywords).force
 
 
 @dataclass(frozen=True)
@@ -1055,15 +1035,7 @@ def line_load(
     >>> bool(abs(ll.line_load.max() / w0 - 1) < 2e-3)
     True
     """
-    scene = v.scene(scene)
-    v.choice("mode", mode, ("load", "approach"))
-    opts = Options(
-        resolution=resolution,
-        max_resolution=max_resolution,
-        window=window,
-        tol=tol,
-        max_iter=max_iter,
-    )
+    scene, opts = _check_call(scene, mode, resolution, max_resolution, window, tol, max_iter)
     if (x is None) != (r is None):
         raise ValueError("give both x [m] and r [m] (or neither for a smooth rail)")
     xc = float(v.finite_array("position", [position])[0])

@@ -86,6 +86,7 @@ from scipy.interpolate import CubicSpline
 
 from . import _lines
 from . import _validate as v
+from ._calls import same_call_as
 from .scene import Scene
 
 __all__ = [
@@ -515,16 +516,8 @@ def equivalent_roughness(
     return out
 
 
-def blocked_force(
-    scene: Scene,
-    x: ArrayLike,
-    r: ArrayLike,
-    *,
-    positions: ArrayLike | None = None,
-    lateral: ArrayLike | None = None,
-    alpha: float = DEFAULT_ALPHA,
-    extension: str = "edge",
-) -> np.ndarray:
+@same_call_as(equivalent_roughness)
+def blocked_force(scene: Scene, x: ArrayLike, r: ArrayLike, **keywords) -> np.ndarray:
     """Blocked force F(x_c) [N] at the nominal approach from Remington's filter.
 
     The model is linear: ``F = max(0, P0 + K q)`` with q from
@@ -556,7 +549,5 @@ def blocked_force(
     True
     """
     scene = v.scene(scene)
-    q = equivalent_roughness(
-        scene, x, r, positions=positions, lateral=lateral, alpha=alpha, extension=extension
-    )
+    q = equivalent_roughness(scene, x, r, **keywords)
     return _lines.linear_force(scene, q)
