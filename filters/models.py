@@ -88,37 +88,30 @@ __all__ = [
 ]
 
 
+class _Question(Protocol):
+    """The call of both questions of a model: one value per wheel-centre position."""
+
+    def __call__(
+        self,
+        scene: Scene,
+        x: ArrayLike,
+        r: ArrayLike,
+        *,
+        positions: ArrayLike | None = None,
+        lateral: ArrayLike | None = None,
+        **options: Any,
+    ) -> np.ndarray: ...
+
+
 @runtime_checkable
 class ContactModel(Protocol):
     """What every contact model module provides (module docstring)."""
 
     Options: type
-
-    def equivalent_roughness(
-        self,
-        scene: Scene,
-        x: ArrayLike,
-        r: ArrayLike,
-        *,
-        positions: ArrayLike | None = None,
-        lateral: ArrayLike | None = None,
-        **options: Any,
-    ) -> np.ndarray:
-        """q(x_c) = delta0 - delta(x_c) [m] at constant load P0."""
-        ...
-
-    def blocked_force(
-        self,
-        scene: Scene,
-        x: ArrayLike,
-        r: ArrayLike,
-        *,
-        positions: ArrayLike | None = None,
-        lateral: ArrayLike | None = None,
-        **options: Any,
-    ) -> np.ndarray:
-        """F(x_c) [N] with the wheel held at the nominal approach delta0."""
-        ...
+    #: q(x_c) = delta0 - delta(x_c) [m] at constant load P0.
+    equivalent_roughness: _Question
+    #: F(x_c) [N] with the wheel held at the nominal approach delta0.
+    blocked_force: _Question
 
 
 @dataclass(frozen=True)
