@@ -628,7 +628,8 @@ def _evaluate(xc, delta, r, params, work):
     # is below h c, c = pi E': S > 1 for a strip of vanishing width)
     ptol = 0.25 * ftol * geo[3] / h
 
-    def refresh():
+    def refresh():  # every refactorisation is counted in sc[10]
+        sc[10] += 1.0
         return _refresh(
             w, kap, e, delta, geo, grd, tab, tabz, selft, ws, act, zl, mark, bh, db, cc, s3,
             z3, gs, ls, gv, hh, dsc, fac,
@@ -669,15 +670,17 @@ def _evaluate(xc, delta, r, params, work):
         refreshed = False
         prev = math.inf
         fresh = False
+        restart = False  # refactorise at this state and start the corrections afresh
         while True:
-            if left:
-                events += 1
-                if events > MAX_EVENTS:
-                    sc[16] += 1.0
-                    break
+            if left or restart:
+                if left:
+                    events += 1
+                    if events > MAX_EVENTS:
+                        sc[16] += 1.0
+                        break
                 na, nz, fok, fl = refresh()
-                sc[10] += 1.0
-                sc[13] += 1.0
+                if left:
+                    sc[13] += 1.0
                 if fl or not fok or na == 0:
                     sc[18] += 1.0
                     break
@@ -685,12 +688,12 @@ def _evaluate(xc, delta, r, params, work):
                 fresh = True
                 prev = math.inf
                 left = False
+                restart = False
             # 2. a simplified Newton correction with the exact gradient
             if not fresh:
                 drift = _gradient(w, kap, act, na, e, delta, geo, grd, bh, db, cc, s3, gs, ls, gv)
                 if drift > RHO:  # the widths left the cached coefficients: refresh here
                     na, nz, fok, fl = refresh()
-                    sc[10] += 1.0
                     if fl or not fok:
                         sc[18] += 1.0
                         break
@@ -713,14 +716,7 @@ def _evaluate(xc, delta, r, params, work):
             if adf <= fchk and theta < 1.0 and adf * theta <= fchk * (1.0 - theta):
                 if _drift(w, kap, act, na, bh, h) > RHO_ACCEPT:
                     # the corrected widths left the cached coefficients: refresh there
-                    na, nz, fok, fl = refresh()
-                    sc[10] += 1.0
-                    if fl or not fok or na == 0:
-                        sc[18] += 1.0
-                        break
-                    refreshed = True
-                    fresh = True
-                    prev = math.inf
+                    restart = True
                     continue
                 # 3. the check passed: does a strip out of contact now penetrate?
                 who, g_who, other = _penetration(
@@ -749,14 +745,7 @@ def _evaluate(xc, delta, r, params, work):
                 if refreshed and adf > prev:
                     sc[20] += 1.0
                     break
-                na, nz, fok, fl = refresh()
-                sc[10] += 1.0
-                if fl or not fok or na == 0:
-                    sc[18] += 1.0
-                    break
-                refreshed = True
-                fresh = True
-                prev = math.inf
+                restart = True
                 continue
             prev = adf
         if not ok:
@@ -785,7 +774,6 @@ def _evaluate(xc, delta, r, params, work):
         # coordinates at it (fl2)
         fail = fl & (_k.FLAG_STALL | _k.FLAG_CAP) != 0
         na, nz, fok, fl2 = refresh()
-        sc[10] += 1.0
         if fail or fl2 or not fok:
             sc[15] += 1.0
             sc[W_VALID] = 0.0
