@@ -84,7 +84,7 @@ import numpy as np
 from . import _validate as v
 from ._calls import same_call_as
 from ._dprs_kernels import sweep as _sweep
-from .errors import ContactEdgeError, ConvergenceError, ResolutionError
+from .errors import ContactEdgeError, ResolutionError, raise_unterminated
 from .scene import Scene
 
 __all__ = [
@@ -467,13 +467,9 @@ def solve(
                 f"integration window a' = {halves[i]:.4g} m after {_MAX_WIDEN} widenings: "
                 "the roughness is far larger than the approach; pass a larger window"
             )
-    if np.any(flags & 8):
-        i = int(np.flatnonzero(flags & 8)[0])
-        raise ConvergenceError(
-            f"DPRS load balance did not terminate at x_c = {pos[i]:.6g} m",
-            reason="iteration cap (non-finite data?)",
-            iterations=int(iters[i]),
-        )
+    raise_unterminated(
+        flags & 8, pos, iters, what="DPRS load balance", reason="iteration cap (non-finite data?)"
+    )
     msg = (
         f"{pos.size} positions, {nwide} widened along x, lateral half-width "
         f"{rows[0].max() if lat is None else max(-rows[0][0], rows[0][-1]):.4g} m"

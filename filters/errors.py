@@ -7,12 +7,15 @@ remedy in the message (after ContactMechanics' ``FreeBoundaryError``).
 
 from __future__ import annotations
 
+import numpy as np
+
 __all__ = [
     "ContactFilterError",
     "ContactEdgeError",
     "ContactLostError",
     "ResolutionError",
     "ConvergenceError",
+    "raise_unterminated",
 ]
 
 
@@ -68,3 +71,37 @@ class ConvergenceError(ContactFilterError, RuntimeError):
         if residual is not None:
             details.append(f"residual={residual:.3e}")
         super().__init__(message + (f" ({', '.join(details)})" if details else ""))
+
+
+def raise_unterminated(unterminated, positions, iterations, *, what: str, reason: str) -> None:
+    """Raise :class:`ConvergenceError` at the first wheel position whose iteration did not
+    terminate (nothing when every position did).
+
+    Parameters
+    ----------
+    unterminated : array_like
+        One truth value per position (a kernel's flag bit).
+    positions : array_like
+        Wheel-centre positions x_c [m], named in the message.
+    iterations : array_like
+        Iterations per position, carried by the error.
+    what, reason : str
+        The iteration ("mattress load balance") and the solver's reason.
+
+    Examples
+    --------
+    >>> try:
+    ...     raise_unterminated([0, 4], [0.1, 0.2], [3, 50], what="the balance", reason="cap")
+    ... except ConvergenceError as e:
+    ...     print(e)
+    the balance did not terminate at x_c = 0.2 m (reason=cap, iterations=50)
+    >>> raise_unterminated([0, 0], [0.1, 0.2], [3, 5], what="the balance", reason="cap")
+    """
+    stuck = np.flatnonzero(unterminated)
+    if stuck.size:
+        i = int(stuck[0])
+        raise ConvergenceError(
+            f"{what} did not terminate at x_c = {positions[i]:.6g} m",
+            reason=reason,
+            iterations=int(iterations[i]),
+        )

@@ -48,7 +48,7 @@ import numpy as np
 from . import _lines
 from . import _mattress_kernels as _k
 from . import _validate as v
-from .errors import ContactEdgeError, ConvergenceError
+from .errors import ContactEdgeError, raise_unterminated
 from .scene import Scene
 
 __all__ = [
@@ -326,13 +326,9 @@ def _solve(scene, x, r, positions, lateral, mode, window, *, extents: bool) -> M
         first[edge], last[edge], flags[edge] = fi2, la2, fl2
         used[edge] = factor
         edge = edge[np.flatnonzero(fl2 & 1)]
-    if np.any(flags & 4):
-        i = int(np.flatnonzero(flags & 4)[0])
-        raise ConvergenceError(
-            f"mattress load balance did not terminate at x_c = {pos[i]:.6g} m",
-            reason="iteration cap reached",
-            iterations=int(iters[i]),
-        )
+    raise_unterminated(
+        flags & 4, pos, iters, what="mattress load balance", reason="iteration cap reached"
+    )
 
     has = first >= 0
     start = np.where(has, x[0] + first * dx - pos, np.nan)
