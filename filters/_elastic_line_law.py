@@ -267,6 +267,21 @@ def _active_list(w, act, n):
     return na
 
 
+@njit(cache=True, inline="always")
+def _weighted(wv, wd, wdd, j, c):
+    """The four table coefficients ``c`` weighted by the value, first and second width
+    derivative weights of strip ``j``: (sum wv[j] c, sum wd[j] c, sum wdd[j] c), summed in
+    the order of ``c``."""
+    r = 0.0
+    s = 0.0
+    t = 0.0
+    for b in range(4):
+        r += wv[j, b] * c[b]
+        s += wd[j, b] * c[b]
+        t += wdd[j, b] * c[b]
+    return r, s, t
+
+
 @njit(cache=True)
 def _cache(w, kap, act, na, e, delta, geo, grd, tab, tabz, selft, ws, bh, cc, s3, zl, z3, mark):
     """Cache the influence coefficients at the current widths (module docstring, item 2):
@@ -313,14 +328,7 @@ def _cache(w, kap, act, na, e, delta, geo, grd, tab, tabz, selft, ws, bh, cc, s3
             eij = 0.0
             ejj = 0.0
             for a in range(4):
-                r = 0.0
-                s = 0.0
-                t = 0.0
-                for b in range(4):
-                    c = tab[mi + a, mj + b, k]
-                    r += wv[j, b] * c
-                    s += wd[j, b] * c
-                    t += wdd[j, b] * c
+                r, s, t = _weighted(wv, wd, wdd, j, tab[mi + a, mj : mj + 4, k])
                 ev += wv[i, a] * r
                 ei += wd[i, a] * r
                 ej += wv[i, a] * s
@@ -343,14 +351,7 @@ def _cache(w, kap, act, na, e, delta, geo, grd, tab, tabz, selft, ws, bh, cc, s3
             j = act[q]
             k = j - t_ if j > t_ else t_ - j
             mj = mrow[j]
-            z0 = 0.0
-            z1 = 0.0
-            z2 = 0.0
-            for b in range(4):
-                c = tabz[mj + b, k]
-                z0 += wv[j, b] * c
-                z1 += wd[j, b] * c
-                z2 += wdd[j, b] * c
+            z0, z1, z2 = _weighted(wv, wd, wdd, j, tabz[mj : mj + 4, k])
             z3[0, nz, q] = z0
             z3[1, nz, q] = z1
             z3[2, nz, q] = z2
