@@ -54,6 +54,7 @@ import numpy as np
 from . import _validate as v
 from ._boussinesq_core import Convolver, love_rectangle, polonsky_keer
 from ._calls import same_call_as
+from ._spectrum import shortest_wavelength
 from .errors import ContactEdgeError, ConvergenceError
 from .scene import Scene
 
@@ -239,27 +240,6 @@ def _check_common(scene, mode, resolution, window, tol, max_iter) -> tuple[float
     return o.resolution, o.window, o.tol
 
 
-def _shortest_wavelength(r: np.ndarray, dx: float, negligible: float) -> float:
-    """Shortest wavelength [m] whose amplitude exceeds SPECTRAL_FLOOR of the largest.
-
-    A profile that departs from its mean line by less than ``negligible`` [m] has no
-    wavelength to resolve (inf).
-    """
-    rr = r if r.ndim == 1 else r.mean(axis=1)
-    n = rr.size
-    if n < 8:
-        return math.inf
-    t = np.arange(n)
-    rr = rr - np.polyval(np.polyfit(t, rr, 1), t)
-    if float(np.max(np.abs(rr))) <= negligible:
-        return math.inf
-    amp = np.abs(np.fft.rfft(rr * np.hanning(n)))[1:]
-    if amp.size == 0 or amp.max() <= 0:
-        return math.inf
-    k = np.flatnonzero(amp >= SPECTRAL_FLOOR * amp.max())[-1] + 1
-    return n * dx / k
-
-
 class _Grid:
     """A grid that moves with the wheel, with its influence operator."""
 
@@ -346,7 +326,7 @@ class _Problem:
                     )
                 # plausible positions bracketing [-b, b] (the grid's own check needs more)
                 self.lateral = v.lateral_lines(scene, lat, lat.size, several=True)
-            lam = _shortest_wavelength(self.r, self.dx, 1e-6 * scene.approach)
+            lam = shortest_wavelength(self.r, self.dx, 1e-6 * scene.approach, SPECTRAL_FLOOR)
             hx = min(hx, lam / POINTS_PER_WAVELENGTH)
             if self.dx <= hx:
                 hx = self.dx * math.floor(hx / self.dx + 1e-9)

@@ -130,6 +130,7 @@ from . import _elastic_line_kernels as _k
 from . import _lines
 from . import _validate as v
 from ._calls import same_call_as
+from ._spectrum import shortest_wavelength
 from .errors import ContactEdgeError, ConvergenceError
 from .scene import Scene
 
@@ -548,24 +549,6 @@ def _kernel_tables() -> tuple:
     return _TABLES.tab, _TABLES.tabz, _TABLES.selft, _TABLES.grid()
 
 
-def _shortest_wavelength(r: np.ndarray, dx: float, negligible: float) -> float:
-    """Shortest wavelength [m] of ``r`` whose amplitude exceeds SPECTRAL_FLOOR of the
-    largest (Hann-windowed spectrum of r less its linear trend); inf for a profile within
-    ``negligible`` [m] of a straight line."""
-    n = r.size
-    if n < 8:
-        return math.inf
-    t = np.arange(n)
-    rr = r - np.polyval(np.polyfit(t, r, 1), t)
-    if float(np.max(np.abs(rr))) <= negligible:
-        return math.inf
-    amp = np.abs(np.fft.rfft(rr * np.hanning(n)))[1:]
-    if amp.size == 0 or not amp.max() > 0:
-        return math.inf
-    k = int(np.flatnonzero(amp >= SPECTRAL_FLOOR * amp.max())[-1]) + 1
-    return n * dx / k
-
-
 def resolution_for(
     scene: Scene,
     x,
@@ -610,7 +593,7 @@ def resolution_for(
     res = v.in_range("resolution", resolution, 4.0, 128.0, closed=True)
     cap = v.in_range("max_resolution", max_resolution, 4.0, 128.0, closed=True)
     x, r, dx = v.profile(x, r)
-    lam = _shortest_wavelength(r, dx, 1e-6 * scene.approach)
+    lam = shortest_wavelength(r, dx, 1e-6 * scene.approach, SPECTRAL_FLOOR)
     need = math.ceil(POINTS_PER_WAVELENGTH * scene.semi_length / lam - 0.5 - 1e-9)
     return max(res, float(min(need, cap)))
 
