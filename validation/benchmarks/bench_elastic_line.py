@@ -130,7 +130,11 @@ def _stage_functions():
         f, fl = force(xc, d, r, params, work)
         return f
 
-    @njit(cache=True)
+    # Not cached on disk: its signature holds the type of the ``evaluate`` dispatcher, and
+    # numba's cache index, once it holds an entry from an earlier process, fails to save
+    # a new one (ReferenceError, "underlying object has vanished"). It compiles in a
+    # fraction of a second; the kernels it calls are cached in their own modules.
+    @njit
     def loop(evaluate, data, xstart, speed, dt, nsteps, dqs, d0, out):
         m = 0
         for i in range(nsteps):
