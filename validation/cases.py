@@ -21,8 +21,10 @@ Cases (issue 5; seed Figs 5, 6, 8):
 ``dipped_25kN``, ``dipped_50kN``, ``dipped_100kN``
     Dipped joint (Eq. 16, h = 3 mm, l = 0.5 m) at constant load: q across the whole
     profile, |x_c| <= 0.55 m, spacing a/8. The finite-element reference takes every
-    position at the loads stored with the full coverage (:data:`FULL_FEM_CASES`), else
-    the 25 positions across the cusp, every a/4 with |x_c| <= 3a.
+    position at the loads stored with the full coverage (:data:`FULL_FEM_CASES`: all
+    three), else the 25 positions across the cusp, every a/4 with |x_c| <= 3a; at 100 kN
+    also at the finer level, since its fine and coarse levels differ by 0.83 dB in the
+    3.98 band (more than the 0.5 dB of ``validation/test_reference.py``).
 
 The finite-element coverage is declared twice, per case (:func:`fem_coverage`):
 ``"stored"``, the subsets above, and ``"full"``, the generation plan of issue 13: every key
@@ -103,7 +105,7 @@ if FEM_COVERAGE not in FEM_COVERAGES:
 #: The cases whose finite-element files of the full coverage are stored (every level the
 #: manifest declares for them): these are declared with the full coverage by default.
 FULL_FEM_CASES: frozenset[str] = frozenset(
-    {"fig6_cr10", "fig6_cr1", "fig6_cr0p3", "dipped_25kN", "dipped_50kN"}
+    {"fig6_cr10", "fig6_cr1", "fig6_cr0p3", "dipped_25kN", "dipped_50kN", "dipped_100kN"}
 )
 
 
@@ -604,10 +606,12 @@ NOT_STORED: dict[str | tuple[str, str, str], str] = {
     ),
     **{
         (case, "fem", "finer"): (
-            "resolution 8 costs 4-10 min per position on this machine; the fine level is "
-            "checked against the coarse one"
+            "the fine level agrees with the coarse one within the convergence tolerances "
+            "of validation/test_reference.py in every band, so it is checked against the "
+            "coarse one (a finer level costs 3-4 times the fine one: 3.3 h against 0.95 h "
+            "of point wall time for the dipped joint at 100 kN)"
         )
-        for case in ("fig6_cr1", "fig6_cr0p3", *(f"dipped_{p / 1e3:g}kN" for p in DIPPED_LOADS))
+        for case in ("fig6_cr1", "fig6_cr0p3", "dipped_25kN", "dipped_50kN")
     },
 }
 

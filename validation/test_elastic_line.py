@@ -50,9 +50,9 @@ def test_dipped_joint_bands_within_1_dB_of_the_reference(load_kn, refdir):
     (issue 17) of the reference's: the FE's q at every position where the case is stored
     with the full FE coverage (:func:`validation.cases.fem_coverage`), else the composite
     (the FE at its 25 positions across the cusp, the Boussinesq solver elsewhere).
-    Measured max / RMS: 25 and 50 kN (the FE at all 2089 and 1659 positions)
-    0.029 / 0.009 and 0.017 / 0.008 dB; 100 kN (the composite) 0.110 / 0.030 dB
-    (mattress 8.33 / 3.13, 8.67 / 3.54, 9.87 / 3.65 dB)."""
+    Measured max / RMS (the FE at all 2089, 1659 and 1317 positions): 0.029 / 0.009,
+    0.017 / 0.008 and 0.120 / 0.031 dB at 25, 50 and 100 kN (mattress 8.33 / 3.13,
+    8.67 / 3.54, 9.91 / 3.65 dB)."""
     b = compare.fig8_comparison(load_kn, MODEL, directory=refdir)
     err = b.error_dB
     assert err.size == 17 and np.all(np.isfinite(err)), b.centres
@@ -67,9 +67,9 @@ def test_dipped_joint_q_within_3_um_of_the_fe(load_kn, refdir):
     """At every stored FE position of the dipped joint (every position of the case with
     the full FE coverage, else the 25 across the cusp, where the contact splits and the
     slopes lift the wheel by R s^2/2 = 31-32 um) the elastic line's q shall be within
-    3 um of the FE's (issue 17). Measured max |q - q_FE|: 0.012 / 0.019 um at all
-    2089 / 1659 positions at 25 / 50 kN, 0.032 um at the 25 cusp positions at 100 kN
-    (mattress 16.2 / 16.1 / 16.0 um)."""
+    3 um of the FE's (issue 17). Measured max |q - q_FE|: 0.012 / 0.019 / 0.029 um at
+    all 2089 / 1659 / 1317 positions at 25 / 50 / 100 kN (mattress 16.2 / 16.1 /
+    16.0 um)."""
     p = compare.dipped_point_comparison(load_kn, MODEL, directory=refdir, reference=("fem", "fine"))
     case = f"dipped_{load_kn}kN"
     full = cases.fem_coverage(case) == "full"

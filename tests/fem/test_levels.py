@@ -91,16 +91,23 @@ def test_full_levels_resolve_the_shortest_fig6_wavelength(full):
         assert depth == pytest.approx(0.5, rel=1e-2), (level, depth)
 
 
-#: The cases whose full finite-element files are stored (validation/reference).
-STORED_FULL = ["dipped_25kN", "dipped_50kN", "fig6_cr0p3", "fig6_cr1", "fig6_cr10"]
+#: The cases whose full finite-element files are stored (validation/reference): every
+#: Fig. 6 and dipped-joint case.
+STORED_FULL = [
+    "dipped_100kN",
+    "dipped_25kN",
+    "dipped_50kN",
+    "fig6_cr0p3",
+    "fig6_cr1",
+    "fig6_cr10",
+]
 
 
 def test_stored_coverage_is_the_default():
     """Without the switch the declarations shall be those of the stored files: the full
-    coverage for the cases in FULL_FEM_CASES (Fig. 6 at CR 10, 1 and 0.3: every key, no
-    unconverged band; the dipped joint at the loads stored in full: every position), the
-    stored subsets for the others (the dipped joint's 25 positions across the cusp, in 5
-    keys of 5 positions)."""
+    coverage for every Fig. 6 and dipped-joint case (FULL_FEM_CASES; Fig. 6 at CR 10, 1
+    and 0.3: every key, no unconverged band; the dipped joint at 25, 50 and 100 kN: every
+    position)."""
     env = {k: v for k, v in os.environ.items() if k != "CONTACT_FILTERS_FEM_COVERAGE"}
     probe = (
         "import json; from validation import cases; "
@@ -116,13 +123,9 @@ def test_stored_coverage_is_the_default():
     got = json.loads(run.stdout)
     assert got["coverage"] == "stored" and got["unconverged"] == {"fem": {}}, got
     assert got["full"] == STORED_FULL, got["full"]
+    assert sorted(got["cases"]) == STORED_FULL, sorted(got["cases"])
     for name, (coverage, fem_keys, keys) in got["cases"].items():
-        if name in STORED_FULL:
-            assert (coverage, fem_keys) == ("full", keys), (name, coverage, fem_keys, keys)
-        elif name.startswith("dipped"):
-            assert (coverage, fem_keys) == ("stored", 5), (name, coverage, fem_keys)
-        else:
-            raise AssertionError(f"{name}: a Fig. 6 case not stored in full")
+        assert (coverage, fem_keys) == ("full", keys), (name, coverage, fem_keys, keys)
 
 
 def test_unknown_coverage_raises_naming_the_switch():
