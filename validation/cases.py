@@ -24,7 +24,8 @@ Cases (issue 5; seed Figs 5, 6, 8):
     position at the loads stored with the full coverage (:data:`FULL_FEM_CASES`: all
     three), else the 25 positions across the cusp, every a/4 with |x_c| <= 3a; at 100 kN
     also at the finer level, since its fine and coarse levels differ by 0.83 dB in the
-    3.98 band (more than the 0.5 dB of ``validation/test_reference.py``).
+    3.98 band (more than the 0.5 dB of ``validation/test_reference.py``); fine and finer
+    agree within 0.12 dB.
 
 The finite-element coverage is declared twice, per case (:func:`fem_coverage`):
 ``"stored"``, the subsets above, and ``"full"``, the generation plan of issue 13: every key
