@@ -479,13 +479,17 @@ def _dipped_points(directory):
         # on the slopes next to the cusp, a <= |x_c| <= 3a, where the lift is largest (the
         # same stretch whatever the FE coverage: the stored subset spans |x_c| <= 3a)
         near = cases.DIPPED_FEM_EXTENT * a * (1 + 1e-9)
-        slope = (np.abs(fe["x_c_m"]) >= a) & (np.abs(fe["x_c_m"]) <= near)
+
+        def by_cusp(x_c, a=a, near=near):
+            return (np.abs(x_c) >= a) & (np.abs(x_c) <= near)
+
+        slope = by_cusp(fe["x_c_m"])
         lift = 1e6 * float(np.mean(fe["q_m"][slope] - fe["r_m"][slope]))
         glift = 1e6 * float(np.mean(geometric_lift(fe["x_c_m"][slope], wheel_radius=0.46)))
         off = {}
         for m in ("mattress", "window", "remington"):
             d = compare.dipped_point_comparison(load, m, directory=directory, reference=first)
-            sel = (np.abs(d["x_c_m"]) >= a) & (np.abs(d["x_c_m"]) <= near)
+            sel = by_cusp(d["x_c_m"])
             off[m] = 1e6 * float(np.mean(d["error_m"][sel]))
             if m == "mattress":
                 ok &= float(np.max(np.abs(d["error_m"]))) * 1e6 <= DIPPED_POINT_UM
