@@ -68,6 +68,13 @@ def _fig6_partner_levels(case, model, refdir, others=("finer", "coarse"), fine=N
     return c, lf, lp, used
 
 
+def _dipped_band_difference(case, a, b):
+    """Per band, the dipped-joint filter effect of the columns ``a`` minus that of ``b``
+    [dB] (:func:`validation.compare.dipped_levels`, the whole profile)."""
+    scene = cases.CASES[case].scene
+    return dipped_levels(a, scene)[1] - dipped_levels(b, scene)[1]
+
+
 def _fig6_tol(level):
     """Band tolerance [dB]: 0.3 dB, 0.5 dB in dip bands (``level`` below -15 dB)."""
     return np.where(np.asarray(level) < -15.0, 0.5, 0.3)
@@ -140,10 +147,8 @@ def test_reference_converged(model, case, other, refdir):
         assert dq <= 3e-6, dq
         if not compare.covers(case, model):
             return
-        scene = cases.CASES[case].scene
-        _, lf = dipped_levels(fine, scene)
-        _, lc = dipped_levels(coarse, scene)
-        assert np.nanmax(np.abs(lf - lc)) <= 0.5, np.round(lf - lc, 3)
+        d = _dipped_band_difference(case, fine, coarse)
+        assert np.nanmax(np.abs(d)) <= 0.5, np.round(d, 3)
 
 
 def _cross_cases():
@@ -183,10 +188,8 @@ def test_boussinesq_agrees_with_the_finite_elements(case, refdir):
         )
         assert d["max_error_m"] <= 3e-6, np.round(1e6 * d["error_m"], 3)
         if compare.covers(case, FIRST[0]):
-            scene = cases.CASES[case].scene
-            _, lf = dipped_levels(fe, scene)
-            _, lb = dipped_levels(bq, scene)
-            assert np.nanmax(np.abs(lb - lf)) <= 0.5, np.round(lb - lf, 3)
+            d = _dipped_band_difference(case, bq, fe)
+            assert np.nanmax(np.abs(d)) <= 0.5, np.round(d, 3)
 
 
 def _unconverged():
