@@ -60,8 +60,9 @@ Stable API (float64 arrays; all ``@njit(cache=True)``):
 (3 P0): the Hertz relation b^2 = kappa w of the smooth contact gives first guesses);
 ``grid`` = [1/ds, beta_c, 1/ds_self, last stencil row, last self stencil row].
 ``flags`` bits: 1 a strip at the end of the range can touch (widen: the contact may
-reach beyond the strips), 2 a width beyond the tables (rebuild them wider), 4 the
-iteration cap was hit, 8 no descent step was found.
+reach beyond the strips), 2 a width of the final state beyond the tables (rebuild them
+wider; an intermediate Newton iterate beyond them is clamped at their end and not
+flagged), 4 the iteration cap was hit, 8 no descent step was found.
 
 References
 ----------
@@ -625,9 +626,13 @@ def solve_strips(e, w, kap, delta, load_mode, load, geo, tab, tabz, selft, grid,
     it = 0
     converged = False
     fresh = False  # the gradient and Hessian at the current point are in ws
+    # the table flag of the last evaluated coordinates: an intermediate iterate whose
+    # widths leave the tables (clamped at their end) is no failure when the final state
+    # is inside them
+    table = 0
     while it <= max_iter:
         if not fresh:
-            flags |= _coordinates(w, kap, lo, hi, geo, grid, selft, ws)
+            table = _coordinates(w, kap, lo, hi, geo, grid, selft, ws)
             na = _assemble(w, lo, hi, e, delta, geo, tab, tabz, ws, True, True)
         fresh = False
         worst = _kkt(w, lo, hi, ws)
@@ -684,7 +689,7 @@ def solve_strips(e, w, kap, delta, load_mode, load, geo, tab, tabz, selft, grid,
             if load_mode and not _rescale(w, lo, hi, load, h):
                 alpha *= 0.5
                 continue
-            flags |= _coordinates(w, kap, lo, hi, geo, grid, selft, ws)
+            table = _coordinates(w, kap, lo, hi, geo, grid, selft, ws)
             na = _assemble(w, lo, hi, e, delta, geo, tab, tabz, ws, True, True)
             pi1 = _energy(w, lo, hi, e, delta, load_mode, geo, ws)
             if pi1 <= pi0 + 1e-4 * alpha * slope:
@@ -706,6 +711,7 @@ def solve_strips(e, w, kap, delta, load_mode, load, geo, tab, tabz, selft, grid,
         fresh = True
     if not converged and not (flags & FLAG_STALL):
         flags |= FLAG_CAP
+    flags |= table
     tot = 0.0
     for i in range(n):
         tot += w[i]

@@ -770,9 +770,8 @@ def _evaluate(xc, delta, r, params, work):
             )
         if fl & _k.FLAG_EDGE:
             flag |= _FLAG_EDGE
-        # FLAG_TABLE may come from an intermediate iterate (clamped to the table's end):
-        # the converged state is checked by the refresh below, which evaluates the
-        # coordinates at it (fl2)
+        # FLAG_TABLE (the final state's widths beyond the tables) is checked by the
+        # refresh below, which evaluates the coordinates at the converged state (fl2)
         fail = fl & (_k.FLAG_STALL | _k.FLAG_CAP) != 0
         na, nz, fok, fl2 = refresh()
         if fail or fl2 or not fok:

@@ -283,6 +283,39 @@ def bench_roughness(x: np.ndarray) -> np.ndarray:
     return np.sum(amp[:, None] * np.cos(2 * np.pi * x[None, :] / lam[:, None] + ph[:, None]), 0)
 
 
+def test_rough_profile_solves_without_growing_the_tables(monkeypatch):
+    """On a rough measured-like profile (the cast-iron block wheel spectrum at a/80
+    sampling, where N is raised to 24) Newton iterates may widen a strip beyond the
+    coefficient tables; they are clamped at the table's end, and only a final state
+    beyond the tables shall grow them (a rebuild and a new sweep of every position: it
+    made the 1.2 m profile of ``contact-filters filter --shape random`` take 583 s
+    instead of 82 s). Starting from empty tables, both questions shall leave the widths
+    of the call's own tables (2.5 Hertz half-widths) as they are, and give the same
+    answer as on tables made four times wider beforehand (to 1e-12 m and 1e-6 N:
+    a converged state does not depend on the tables' extent beyond rounding)."""
+    s = Scene(load=50e3)
+    a = s.semi_length
+    x = np.arange(int(0.1 / (a / 80))) * a / 80
+    r = roughness.random_from_spectrum(x, spectrum="wheel_cast_iron_block", seed=1)
+    pos = x[x.size // 2 : x.size // 2 + 40]
+    assert elastic_line.resolution_for(s, x, r) == elastic_line.DEFAULT_MAX_RESOLUTION
+    monkeypatch.setattr(elastic_line, "_TABLES", elastic_line._Tables())
+    q = elastic_line.equivalent_roughness(s, x, r, positions=pos)
+    f = elastic_line.blocked_force(s, x, r, positions=pos)
+    h = elastic_line.parameters(s, resolution=elastic_line.DEFAULT_MAX_RESOLUTION).strip_length
+    own = max(2.5 * s.semi_width / h, 8.0)
+    assert elastic_line._TABLES.bmax == pytest.approx(own, rel=1e-12)
+    wide = elastic_line._Tables()
+    wide.ensure(elastic_line._TABLES.kmax, 4.0 * own)
+    monkeypatch.setattr(elastic_line, "_TABLES", wide)
+    np.testing.assert_allclose(
+        elastic_line.equivalent_roughness(s, x, r, positions=pos), q, rtol=0, atol=1e-12
+    )
+    np.testing.assert_allclose(
+        elastic_line.blocked_force(s, x, r, positions=pos), f, rtol=0, atol=1e-6
+    )
+
+
 def test_loss_of_contact_splits_the_patch():
     """On a cosine trough deeper than the approach (wavelength 3a, amplitude 50 um,
     delta0 = 40 um: seed Fig. 5) the wheel shall bear on the two neighbouring crests:
