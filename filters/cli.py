@@ -240,7 +240,7 @@ def read_error(option: str, path, exc: ValueError) -> OptionError:
     )
     name = str(path)
     if msg.startswith(name):
-        msg = msg[len(name) :].lstrip(": ")
+        msg = msg[len(name) :].lstrip(":, ")  # "<path>: ..." and "<path>, line N: ..."
     return OptionError(f"{option} {name!r}: {msg}")
 
 

@@ -603,9 +603,10 @@ def _uniformise(
         if not sorted_ok:
             i = int(np.flatnonzero(diff <= 0)[0])
             raise ValueError(
-                f"{name}: distance must be strictly increasing; sample {i + 1} is at "
-                f"{d[i + 1]!r} m after {d[i]!r} m; pass resample=True to sort and resample "
-                "linearly onto a uniform grid"
+                f"{name}: distance must be strictly increasing; sample {i + 2} of {d.size} "
+                f"(counting from 1) is at "
+                f"{float(d[i + 1])!r} m after {float(d[i])!r} m; pass resample=True to sort "
+                "and resample linearly onto a uniform grid"
             )
         raise ValueError(
             f"{name}: distance is not uniformly spaced (steps {diff.min():.4g} .. "

@@ -70,6 +70,9 @@ def workdir(tmp_path, monkeypatch):
     (tmp_path / "nanfirst.txt").write_text("x_mm y_um\n0 nan\n" + _profile_text(x[1:], r[1:]))
     xn = x + 0.1 * np.sin(x)  # steps 0.15 .. 0.35 mm: not uniform
     (tmp_path / "nonuniform.txt").write_text(_profile_text(xn, r))
+    xd = x.copy()
+    xd[3] = xd[2]  # a repeated distance: not strictly increasing
+    (tmp_path / "repeated.txt").write_text(_profile_text(xd, r))
     (tmp_path / "short.txt").write_text(_profile_text(x[:40], r[:40]))
     xc = np.arange(400) * 5.0  # 5 mm: 2 samples per contact length, too coarse to refine
     (tmp_path / "coarse.txt").write_text(_profile_text(xc, np.cos(2 * np.pi * xc / 200.0)))
@@ -135,7 +138,24 @@ CLI_CASES = [
             "um",
             *_OUT,
         ],
-        "line 2: non-finite value 'nan'",
+        # the file's name once, then the line (not "'nanfirst.txt': , line 2")
+        "--profile 'nanfirst.txt': line 2: non-finite value 'nan'",
+        2,
+    ),
+    (
+        "filter-profile-repeated-distance",
+        [
+            *_F,
+            "--profile",
+            "repeated.txt",
+            "--distance-unit",
+            "mm",
+            "--displacement-unit",
+            "um",
+            *_OUT,
+        ],
+        # plain numbers in the message (not numpy's "np.float64(0.0005)")
+        "sample 4 of 4000 (counting from 1) is at 0.0005 m after 0.0005 m; pass --resample",
         2,
     ),
     (
