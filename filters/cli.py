@@ -74,7 +74,7 @@ from ._cli import (
 )
 from ._io import scene_comment as _scene_comment
 from ._io import write_csv as _write_csv
-from .models import MODELS, cheapest_first, info, names
+from .models import MODELS, cheapest_first, info, names, profile_cost
 from .scene import STEEL_E, STEEL_NU, Scene
 
 __all__ = [
@@ -667,7 +667,11 @@ def _cmd_filter(args: argparse.Namespace, *, plot=None, select=None) -> int:
                 file=sys.stderr,
             )
         n = analysis.profile_positions(scene, x).size
-        _announce_work({m: (n, len(questions)) for m in args.models}, keeps=False)
+        _announce_work(
+            {m: (n, len(questions)) for m in args.models},
+            keeps=False,
+            costs=_profile_costs(args.models, scene, x, r),
+        )
         runs = []
         for name in _progress(args.models, desc="models"):
             runs += analysis.run_profile(
@@ -754,21 +758,39 @@ def _auto_model(select, scene: Scene, lines, tolerance: float, option: str) -> s
     return chosen
 
 
-def _announce_work(work: dict[str, tuple[int, int]], *, keeps: bool) -> float:
+def _profile_costs(names, scene, x, r, lateral=None) -> dict[str, float]:
+    """The cost per position [s] estimated on the profile, for the models that have one."""
+    costs = {m: profile_cost(m, scene, x, r, lateral=lateral) for m in names}
+    return {m: c for m, c in costs.items() if c is not None}
+
+
+#: A fast model is announced too when its estimate on the profile is at least this [s].
+ANNOUNCE_SECONDS = 10.0
+
+
+def _announce_work(
+    work: dict[str, tuple[int, int]], *, keeps: bool, costs: dict[str, float] | None = None
+) -> float:
     """Print the positions and estimated time of the slow models of ``work`` (model ->
     (positions, calls per position)) and a warning when the whole is expected to take
-    longer than :data:`LONG_RUN_SECONDS`; returns the estimate [s] (registry cost per
-    position x positions x calls). ``keeps``: the command keeps finished models."""
+    longer than :data:`LONG_RUN_SECONDS`; returns the estimate [s] (cost per position x
+    positions x calls). ``costs``: the cost per position [s] estimated on the profile
+    (:func:`filters.models.profile_cost`) where known, else the registry's. A model
+    tagged fast is announced when its estimate reaches :data:`ANNOUNCE_SECONDS` (the
+    elastic line on rough profiles). ``keeps``: the command keeps finished models."""
     total = 0.0
     for name, (positions, calls) in work.items():
         entry = info(name)
-        seconds = entry.cost * positions * calls
+        known = costs is not None and name in costs
+        cost = costs[name] if known else entry.cost
+        seconds = cost * positions * calls
         total += seconds
-        if not entry.fast:
+        if not entry.fast or seconds >= ANNOUNCE_SECONDS:
             per = f" x {calls} questions" if calls > 1 else ""
+            how = "estimated on this profile" if known else "registry cost per position"
             print(
-                f"contact-filters: {name}: {positions} positions{per} x {entry.cost:g} s "
-                f"(registry cost per position): about {format_seconds(seconds)}",
+                f"contact-filters: {name}: {positions} positions{per} x {cost:.3g} s "
+                f"({how}): about {format_seconds(seconds)}",
                 file=sys.stderr,
             )
     if total > LONG_RUN_SECONDS:
@@ -1021,7 +1043,11 @@ def _cmd_measured(args: argparse.Namespace, *, plot=None, select=None) -> int:
         counts = model_positions(
             scene, x, models=models, margin=args.margin, boussinesq_step=args.boussinesq_step
         )
-        _announce_work({m: (n, 1) for m, n in counts.items()}, keeps=True)
+        _announce_work(
+            {m: (n, 1) for m, n in counts.items()},
+            keeps=True,
+            costs=_profile_costs(counts, scene, x, r, lateral=y),
+        )
         res = run_models(
             scene,
             x,

@@ -144,6 +144,7 @@ __all__ = [
     "LineLoad",
     "parameters",
     "resolution_for",
+    "cost_per_position",
     "energy_coefficient",
     "solve",
     "line_load",
@@ -643,6 +644,51 @@ class ElasticLineResult:
     mode: str
     success: bool
     message: str
+
+
+#: Wall time per wheel position and question at N = 8 on a rough profile [s], and the
+#: exponent of its growth with N (:func:`cost_per_position`).
+COST_AT_N8 = 2e-4
+COST_EXPONENT = 2.3
+
+
+def cost_per_position(
+    scene: Scene,
+    x,
+    r,
+    *,
+    lateral=None,
+    resolution: float = DEFAULT_RESOLUTION,
+    max_resolution: float = DEFAULT_MAX_RESOLUTION,
+    **options,
+) -> float:
+    """Estimated wall time per wheel position and question [s] on this profile.
+
+    COST_AT_N8 (N / 8)^COST_EXPONENT with N from :func:`resolution_for` on the line the
+    model uses: the Newton matrix is dense on the strips in contact, about 2 N of them.
+    Measured on one core here (2026-12-17, a sweep of 400 consecutive positions of the
+    cast-iron block wheel roughness at 50 kN, a/80 sampling; the slower question, the
+    blocked force): 0.20, 0.51, 0.97 and 2.44 ms at N = 8, 12, 16 and 24 (the fit gives
+    0.20, 0.51, 0.98, 2.5). Smooth profiles cost less (the dipped joint: 71 us at N = 8).
+    For time estimates of long runs (the command line's); the registry's ``cost`` is the
+    typical figure that orders the models. ``options`` other than the two resolutions
+    (window, tol, max_iter) are accepted and do not enter the estimate.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> s = Scene(load=50e3)
+    >>> x = np.arange(4000) * s.semi_length / 80
+    >>> round(cost_per_position(s, x, np.zeros(x.size)) * 1e3, 3)
+    0.2
+    >>> round(cost_per_position(s, x, 1e-6 * np.cos(x / (0.05 * s.semi_length))) * 1e3, 2)
+    2.5
+    """
+    scene = v.scene(scene)
+    r = np.asarray(r, dtype=float)
+    line = r if r.ndim == 1 else _lines.centre_line(scene, r, lateral)
+    n = resolution_for(scene, x, line, resolution=resolution, max_resolution=max_resolution)
+    return COST_AT_N8 * (n / 8.0) ** COST_EXPONENT
 
 
 def _span_resolution(scene, x, r, pos, opts: Options) -> float:

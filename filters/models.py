@@ -20,7 +20,10 @@ asperity), 1-D for line roughness or 2-D ``(len(x), len(lateral))`` for several 
 lines at ``lateral`` [m]. Line models given several lines use the line nearest
 y = 0. ``positions=None`` means every sample of ``x`` far enough from the ends.
 
-Linear models also offer ``transfer(scene, wavelength, ...) -> |H|``. Models that can run
+Linear models also offer ``transfer(scene, wavelength, ...) -> |H|``. Models whose cost
+depends strongly on the profile offer ``cost_per_position(scene, x, r, *, lateral=None,
+**options) -> float``, the estimated wall time per position and question [s] on it
+(:func:`profile_cost`; the registry's ``cost`` otherwise). Models that can run
 in the time-domain interaction (:mod:`filters.interaction`; tag ``time_domain``) also offer
 ``time_domain_law(scene, x, r, *, half_window) -> filters._time_domain.TimeDomainLaw``, the
 compiled force law F(x_c, delta) evaluated at every time step.
@@ -84,6 +87,7 @@ __all__ = [
     "info",
     "names",
     "cheapest_first",
+    "profile_cost",
     "options",
 ]
 
@@ -262,6 +266,30 @@ def names(
 def cheapest_first(models) -> tuple[str, ...]:
     """``models`` (registered names) ordered by their typical cost per position."""
     return tuple(sorted(models, key=lambda n: info(n).cost))
+
+
+def profile_cost(name: str, scene, x, r, *, lateral=None, options=None) -> float | None:
+    """Estimated wall time per wheel position and question [s] of model ``name`` on the
+    profile ``x``, ``r`` [m], from the module's ``cost_per_position`` (module
+    docstring); None for a model without one (its registry :attr:`ModelInfo.cost` is
+    then the estimate).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from filters.scene import Scene
+    >>> s = Scene(load=50e3)
+    >>> x = np.arange(4000) * s.semi_length / 80
+    >>> print(profile_cost("mattress", s, x, np.zeros(x.size)))
+    None
+    >>> profile_cost("elastic_line", s, x, np.zeros(x.size))
+    0.0002
+    """
+    info(name)
+    hook = getattr(get_model(name), "cost_per_position", None)
+    if hook is None:
+        return None
+    return float(hook(scene, x, r, lateral=lateral, **dict(options or {})))
 
 
 def options(name: str, values: Mapping[str, Any] | None = None) -> Any:

@@ -15,7 +15,7 @@ import pytest
 from numpy.testing import assert_allclose
 from scipy import integrate, special
 
-from filters import ConvergenceError, Scene, _cli, cli, models, roughness
+from filters import ConvergenceError, Scene, _cli, cli, elastic_line, models, roughness
 
 
 class Recorder:
@@ -457,6 +457,39 @@ def test_slow_models_show_positions_and_estimate(capsys):
     cli._announce_work({"boussinesq": (1000, 2)}, keeps=False)
     err = capsys.readouterr().err
     assert "1000 positions x 2 questions" in err and "warning" not in err
+
+
+def test_fast_model_with_a_long_estimate_on_the_profile_is_announced(capsys):
+    """A model tagged fast shall be announced with its estimate on the profile when that
+    reaches ANNOUNCE_SECONDS (the elastic line on rough profiles: N raised to 24, about
+    2.5 ms per position and question), and stay silent below it."""
+    assert models.info("elastic_line").fast
+    cli._announce_work(
+        {"elastic_line": (17610, 2)}, keeps=False, costs={"elastic_line": 2.5e-3}
+    )
+    err = capsys.readouterr().err
+    assert "elastic_line: 17610 positions x 2 questions x 0.0025 s (estimated on this " in err
+    assert "about 88 s" in err
+    cli._announce_work({"elastic_line": (1000, 2)}, keeps=False, costs={"elastic_line": 2e-4})
+    assert capsys.readouterr().err == ""
+
+
+def test_profile_cost_follows_the_elastic_line_resolution():
+    """No profile estimate for a model without the hook (the registry's cost stands);
+    the elastic line's shall grow with its N: COST_AT_N8 on a smooth rail (N = 8) and
+    COST_AT_N8 3^COST_EXPONENT on the cast-iron block wheel roughness sampled at a/80,
+    where N is raised to 24 (the hook's measured figures are in its docstring)."""
+    s = Scene(load=50e3)
+    a = s.semi_length
+    x = np.arange(8000) * a / 80
+    rough = roughness.random_from_spectrum(x, spectrum="wheel_cast_iron_block", seed=1)
+    assert models.profile_cost("mattress", s, x, rough) is None
+    assert models.profile_cost("elastic_line", s, x, np.zeros(x.size)) == pytest.approx(
+        elastic_line.COST_AT_N8
+    )
+    assert models.profile_cost("elastic_line", s, x, rough) == pytest.approx(
+        elastic_line.COST_AT_N8 * 3.0**elastic_line.COST_EXPONENT
+    )
 
 
 def test_filter_announces_a_slow_model(tmp_path, capsys, monkeypatch):
