@@ -122,7 +122,7 @@ def finite_array(name: str, value, *, ndim: int | None = 1) -> np.ndarray:
     bad = ~np.isfinite(arr)
     if bad.any():
         i = int(np.flatnonzero(bad.ravel())[0])
-        raise ValueError(f"{name} must be finite; element {i} is {arr.ravel()[i]!r}")
+        raise ValueError(f"{name} must be finite; element {i} is {float(arr.ravel()[i])!r}")
     return arr
 
 
@@ -141,8 +141,8 @@ def increasing(name: str, x: np.ndarray) -> np.ndarray:
     if not np.all(d > 0):
         i = int(np.flatnonzero(d <= 0)[0])
         raise ValueError(
-            f"{name} must be strictly increasing; {name}[{i + 1}] = {x[i + 1]!r} <= "
-            f"{name}[{i}] = {x[i]!r}"
+            f"{name} must be strictly increasing; {name}[{i + 1}] = {float(x[i + 1])!r} <= "
+            f"{name}[{i}] = {float(x[i])!r}"
         )
     return d
 
@@ -225,7 +225,7 @@ def positions(positions, x: np.ndarray, half_window: float) -> np.ndarray:
     if bad.any():
         i = int(np.flatnonzero(bad)[0])
         raise ValueError(
-            f"positions[{i}] = {p[i]!r} m is outside the allowed range [{lo:.6g}, {hi:.6g}] m "
+            f"positions[{i}] = {float(p[i])!r} m is outside the allowed range [{lo:.6g}, {hi:.6g}] m "
             f"(the profile less a half window of {half_window:.4g} m at each end)"
         )
     return p

@@ -299,7 +299,7 @@ def _exact_band_numbers(c: np.ndarray) -> np.ndarray:
     if not np.all(exact):
         i = int(np.flatnonzero(~exact)[0])
         raise ValueError(
-            f"centres[{i}] = {c[i]!r} is not an exact base-10 centre 10^(n/10); "
+            f"centres[{i}] = {float(c[i])!r} is not an exact base-10 centre 10^(n/10); "
             "use band_centres(lo, hi)"
         )
     return n
@@ -362,13 +362,13 @@ def nominal_wavelength_labels(centres: ArrayLike) -> list[str]:
     c = v.finite_array("centres", np.atleast_1d(np.asarray(centres, dtype=float)))
     if np.any(c <= 0):
         i = int(np.flatnonzero(c <= 0)[0])
-        raise ValueError(f"centres must be > 0 [m]; centres[{i}] = {c[i]!r}")
+        raise ValueError(f"centres must be > 0 [m]; centres[{i}] = {float(c[i])!r}")
     n = _exact_band_numbers(c * 1e3)
     outside = (n > _TABLE_N[0]) | (n < _TABLE_N[1])
     if np.any(outside):
         i = int(np.flatnonzero(outside)[0])
         raise ValueError(
-            f"centres[{i}] = {c[i]!r} m is outside the CNOSSOS-EU / EN ISO 3095 band list "
+            f"centres[{i}] = {float(c[i])!r} m is outside the CNOSSOS-EU / EN ISO 3095 band list "
             "(0.8 mm ... 2000 mm)"
         )
     return [f"{NOMINAL_WAVELENGTHS_MM[_TABLE_N[0] - k]:g}" for k in n]
@@ -378,7 +378,7 @@ def _check_centres(centres) -> np.ndarray:
     c = v.finite_array("centres", np.atleast_1d(np.asarray(centres, dtype=float)))
     if np.any(c <= 0):
         i = int(np.flatnonzero(c <= 0)[0])
-        raise ValueError(f"centres must be > 0; centres[{i}] = {c[i]!r}")
+        raise ValueError(f"centres must be > 0; centres[{i}] = {float(c[i])!r}")
     if c.size > 1:
         ratio = c[1:] / c[:-1]
         # Bands of width 10^(1/10) must not overlap: successive centres at least one band apart.
@@ -386,7 +386,7 @@ def _check_centres(centres) -> np.ndarray:
             i = int(np.flatnonzero(ratio < 10.0**0.1 * (1.0 - 1e-9))[0])
             raise ValueError(
                 "centres must be ascending and at least one one-third-octave apart "
-                f"(ratio >= 10^0.1); centres[{i}] = {c[i]!r}, centres[{i + 1}] = {c[i + 1]!r}"
+                f"(ratio >= 10^0.1); centres[{i}] = {float(c[i])!r}, centres[{i + 1}] = {float(c[i + 1])!r}"
             )
     return c
 
@@ -859,7 +859,7 @@ def _sub_grid(x: np.ndarray, dx: float, positions) -> tuple[int, int, int]:
     if np.any(np.abs(idx_f - idx) > 1e-6) or idx[0] < 0 or idx[-1] >= x.size:
         i = int(np.flatnonzero((np.abs(idx_f - idx) > 1e-6) | (idx < 0) | (idx >= x.size))[0])
         raise ValueError(
-            f"positions must be samples of x; positions[{i}] = {p[i]!r} m is not "
+            f"positions must be samples of x; positions[{i}] = {float(p[i])!r} m is not "
             f"(x from {x[0]:.6g} to {x[-1]:.6g} m, dx = {dx:.6g} m)"
         )
     step = np.diff(idx)
@@ -1065,10 +1065,10 @@ def smooth_filter(
     if f.size < 2:
         raise ValueError(f"f needs at least 2 samples, got {f.size}")
     if np.any(f <= 0):
-        raise ValueError(f"f must be > 0; f[0] = {f[0]!r}")
+        raise ValueError(f"f must be > 0; f[0] = {float(f[0])!r}")
     if not np.all(np.diff(f) > 0):
         i = int(np.flatnonzero(np.diff(f) <= 0)[0])
-        raise ValueError(f"f must be strictly increasing; f[{i + 1}] = {f[i + 1]!r} <= f[{i}]")
+        raise ValueError(f"f must be strictly increasing; f[{i + 1}] = {float(f[i + 1])!r} <= f[{i}]")
     if centres is None:
         c = band_centres(f[0] * 10.0**_HALF_BAND, f[-1] * 10.0**-_HALF_BAND)
         if c.size:

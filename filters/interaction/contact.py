@@ -37,7 +37,7 @@ import numpy as np
 
 from .. import _validate as v
 from .. import hertz
-from ..models import get_model, names
+from ..models import get_model, names, options
 
 if TYPE_CHECKING:  # pragma: no cover - typing only
     from .._time_domain import TimeDomainLaw
@@ -45,7 +45,8 @@ if TYPE_CHECKING:  # pragma: no cover - typing only
 __all__ = ["PREFILTER_MARGIN", "contacts", "prefilters", "contact_law"]
 
 #: The quasi-static prefilter is evaluated at the samples at least this many nominal
-#: semi-lengths a0 inside the profile ends (the mattress's default window a' = 1.5 a).
+#: semi-lengths a0 inside the profile ends (the mattress's default window a' = 1.5 a),
+#: or the prefilter's own default window where that is wider (the elastic line's 3 a).
 PREFILTER_MARGIN = 1.5
 
 
@@ -82,8 +83,8 @@ def contact_law(
         Largest reach of the law either side of the wheel centre [m].
     prefilter : str or None
         For ``"hertz"``: one of :func:`prefilters` applied once to ``r`` (at the samples
-        :data:`PREFILTER_MARGIN` a0 inside the ends), or None for raw roughness; ignored
-        for the other laws.
+        :data:`PREFILTER_MARGIN` a0, or the prefilter's own window if wider, inside the
+        ends), or None for raw roughness; ignored for the other laws.
 
     Returns
     -------
@@ -94,7 +95,14 @@ def contact_law(
     if prefilter is None:
         return hertz.time_domain_law(scene, x, r)
     x, r, dx = v.profile(x, r)
-    i0 = int(math.ceil((PREFILTER_MARGIN * scene.semi_length - 1e-12) / dx))
+    margin = max(PREFILTER_MARGIN, float(getattr(options(prefilter, {}), "window", 0.0)))
+    if margin * scene.semi_length > half_window * (1 + 1e-12):
+        raise ValueError(
+            f"window: the {prefilter} prefilter reaches {margin:g} a either side of the "
+            f"wheel; the interaction's window must be >= {margin:g} a, got "
+            f"{half_window / scene.semi_length:.4g} a"
+        )
+    i0 = int(math.ceil((margin * scene.semi_length - 1e-12) / dx))
     pos = x[i0 : x.size - i0]
     q = np.ascontiguousarray(get_model(prefilter).equivalent_roughness(scene, x, r, positions=pos))
     return hertz.time_domain_law(scene, pos, q, dx=dx)

@@ -413,6 +413,42 @@ def test_window_prefilter_matches_window_in_the_loop_at_small_amplitude():
     assert_allclose(ra.contact_force, rc.contact_force, rtol=0, atol=1e-3 * scale)
 
 
+def test_elastic_line_prefilter_takes_its_own_window():
+    """The elastic line as the quasi-static prefilter of a Hertz run shall be evaluated
+    at the samples its own window (3 a) inside the profile ends, not the mattress's 1.5 a
+    (it was refused: positions outside the allowed range). At small amplitude its force
+    shall be the window prefilter's within 1 % of the force range: both are linear there,
+    and the elastic line's linear limit is the window's sinc(2a/lambda) within 0.05 dB
+    (0.6 %, tests/filters/test_elastic_line.py). An interaction window narrower than the
+    prefilter's reach is refused, naming ``window``."""
+    v, amp, dx, lam = 20.0, 1e-8, 2e-4, 0.02
+    x = np.arange(int((0.05 * v + 0.05) / dx)) * dx
+    r = amp * np.cos(2 * np.pi * x / lam)
+    runs = [
+        simulate(
+            Scene(load=LOAD),
+            x,
+            r,
+            speed=v,
+            options=InteractionOptions(contact="hertz", prefilter=name, duration=0.05),
+        )
+        for name in ("elastic_line", "window")
+    ]
+    scale = np.ptp(runs[1].contact_force)
+    assert scale > 1.0
+    assert_allclose(runs[0].contact_force, runs[1].contact_force, rtol=0, atol=1e-2 * scale)
+    with pytest.raises(ValueError, match=r"window: the elastic_line prefilter reaches 3 a"):
+        simulate(
+            Scene(load=LOAD),
+            x,
+            r,
+            speed=v,
+            options=InteractionOptions(
+                contact="hertz", prefilter="elastic_line", duration=0.05, window=2.0
+            ),
+        )
+
+
 @settings(max_examples=5, deadline=None)
 @given(scale=st.floats(min_value=0.2, max_value=5.0), seed=st.integers(0, 1000))
 def test_small_amplitude_linearity(scale, seed):
