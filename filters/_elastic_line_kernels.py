@@ -39,7 +39,10 @@ energy (on the load constraint under load control). Strips enter where the centr
 penetrates, once the others are nearly balanced, and leave where their load would turn
 negative. Only the strips that can touch are assembled: the elastic displacement is
 positive, so a strip with e_j + delta <= 0 cannot be in contact; the range [lo, hi]
-spans those (plus one strip each side) and is re-checked after convergence.
+spans those (plus one strip each side) and is re-checked after convergence. Converged:
+the KKT residual within ``tol`` delta_ref; at the rounding floor (a Newton step whose
+predicted energy decrease is below FLOOR_EPS |Pi| and that no back-tracking makes
+halve the residual) within FLOOR_TOL ``tol`` delta_ref.
 
 Stable API (float64 arrays; all ``@njit(cache=True)``):
 
@@ -89,6 +92,14 @@ _FAST = {"reassoc", "nsz", "arcp", "contract"}
 GATE = 1e-3
 #: Largest factor by which kap may change in one Newton iteration.
 KAP_STEP = 2.0
+#: The rounding floor: when the Newton step's predicted energy decrease is below
+#: FLOOR_EPS |Pi| (64 eps: no floating-point comparison of energies can confirm it) and
+#: no step halves the KKT residual, the state is accepted if that residual is within
+#: FLOOR_TOL times the tolerance (measured: 2.7 tol at the position of the block-braked
+#: wheel roughness where the sweep stopped with "no descent step", N = 24, 73 strips in
+#: range; 1e-8 delta_ref is then about 3e-14 m).
+FLOOR_EPS = 64.0 * 2.220446049250313e-16
+FLOOR_TOL = 10.0
 
 
 @njit(cache=True)
@@ -630,6 +641,7 @@ def solve_strips(e, w, kap, delta, load_mode, load, geo, tab, tabz, selft, grid,
     # widths leave the tables (clamped at their end) is no failure when the final state
     # is inside them
     table = 0
+    floor = False  # the last line search ended at the rounding floor (FLOOR_EPS)
     while it <= max_iter:
         if not fresh:
             table = _coordinates(w, kap, lo, hi, geo, grid, selft, ws)
@@ -641,7 +653,7 @@ def solve_strips(e, w, kap, delta, load_mode, load, geo, tab, tabz, selft, grid,
             if w[i] <= 0.0 and g[i] < -tol_abs:
                 pen = True
                 break
-        if worst <= tol_abs and not pen:
+        if (worst <= tol_abs or (floor and worst <= FLOOR_TOL * tol_abs)) and not pen:
             # converged on this range: can the contact reach beyond it?
             lo2, hi2, changed, end = _range(e, w, delta, lo, hi, n)
             if end:
@@ -650,7 +662,9 @@ def solve_strips(e, w, kap, delta, load_mode, load, geo, tab, tabz, selft, grid,
                 converged = True
                 break
             lo, hi = lo2, hi2
+            floor = False
             continue
+        floor = False
         if pen and (na == 0 or _kkt(w, lo, hi, ws, False) <= GATE * d_ref):
             for i in range(lo, hi + 1):
                 if w[i] <= 0.0 and g[i] < -tol_abs:
@@ -706,6 +720,9 @@ def solve_strips(e, w, kap, delta, load_mode, load, geo, tab, tabz, selft, grid,
                 w[i] = w_prev[i]
                 kap[i] = k_prev[i]
             delta = d_prev
+            if -slope <= FLOOR_EPS * abs(pi0) and worst <= FLOOR_TOL * tol_abs:
+                floor = True  # back at the last state: checked again at FLOOR_TOL
+                continue
             flags |= FLAG_STALL
             break
         fresh = True

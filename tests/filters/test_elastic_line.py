@@ -19,7 +19,7 @@ import pytest
 from numba import njit
 
 from filters import _elastic_line_kernels as kernels
-from filters import analysis, elastic_line, models, roughness
+from filters import analysis, elastic_line, interaction, models, roughness
 from filters.errors import ContactEdgeError, ResolutionError
 from filters.hertz import hertz_circular, hertz_elliptical
 from filters.scene import Scene
@@ -314,6 +314,25 @@ def test_rough_profile_solves_without_growing_the_tables(monkeypatch):
     np.testing.assert_allclose(
         elastic_line.blocked_force(s, x, r, positions=pos), f, rtol=0, atol=1e-6
     )
+
+
+def test_newton_at_the_rounding_floor_is_accepted_within_ten_tolerances():
+    """Where Newton's predicted energy decrease is below the energy's rounding and no
+    step halves the KKT residual, the state shall be accepted when that residual is
+    within FLOOR_TOL tolerances (``_elastic_line_kernels.FLOOR_EPS``): a cold start at
+    x_c = 2.2658 m of the block-braked wheel roughness of the interaction (0.11 s, seed
+    1; N = 24) stopped there with "no descent step" at 2.7 tolerances, and with it the
+    Hertz run with the elastic-line prefilter. Its q shall be the one a warm-started
+    sweep reaches with the ordinary test, within FLOOR_TOL tol delta0 (the accepted
+    residual's bound)."""
+    cp = interaction.case_profile("block_braked", duration=0.11, seed=1)
+    s = Scene(load=cp.load)
+    i = int(np.argmin(np.abs(cp.x - 2.2658)))
+    cold = elastic_line.solve(s, cp.x, cp.r, positions=cp.x[i : i + 1])
+    warm = elastic_line.solve(s, cp.x, cp.r, positions=cp.x[i - 5 : i + 1])
+    assert cold.resolution == 24.0
+    bound = kernels.FLOOR_TOL * elastic_line.Options().tol * s.approach
+    assert abs(cold.q[0] - warm.q[-1]) <= bound
 
 
 def test_loss_of_contact_splits_the_patch():
