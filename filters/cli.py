@@ -1317,6 +1317,20 @@ def _table_model_choice(args, select, probe) -> str:
     return chosen
 
 
+def _table_profile_costs(args: argparse.Namespace, plan, model: str) -> list[float]:
+    """The cost per position [s] of ``model`` for each (diameter, load) of ``plan`` on the
+    first realisation of the spectrum, for a model with a profile estimate (else [])."""
+    from . import random_field, table
+
+    x = np.arange(plan.samples) * plan.dx
+    if profile_cost(model, plan.scenes[0], x[:64], np.zeros(64)) is None:
+        return []
+    r = random_field.realisations(
+        1, x, [0.0], spectrum=args.spectrum, alpha=table.ALPHA, seed=args.seed
+    )[0][:, 0]
+    return [profile_cost(model, scene, x, r) for scene in plan.scenes]
+
+
 def _cmd_table(args: argparse.Namespace, *, plot=None, select=None) -> int:
     """``table``: writes ``<out>/contact_filter_table.csv`` (and ``.png``)."""
     from . import table
@@ -1348,11 +1362,22 @@ def _cmd_table(args: argparse.Namespace, *, plot=None, select=None) -> int:
         plan = plan_for(model)
         for line in plan.describe():
             print(f"contact-filters: table: {line}", file=sys.stderr)
-        if plan.estimated_seconds > LONG_RUN_SECONDS:
+        seconds, cost = plan.estimated_seconds, info(model).cost
+        costs = _table_profile_costs(args, plan, model)
+        if costs:
+            seconds = sum(costs) * plan.samples * plan.realisations
+            cost = seconds / (plan.samples * plan.realisations * len(costs))
+            print(
+                f"contact-filters: table: work: {model} costs {cost:.3g} s per position on "
+                f"the first realisation of the spectrum (mean over the (diameter, load) "
+                f"pairs): about {format_seconds(seconds)}",
+                file=sys.stderr,
+            )
+        if seconds > LONG_RUN_SECONDS:
             print(
                 f"contact-filters: warning: this table is expected to take about "
-                f"{format_seconds(plan.estimated_seconds)} (more than "
-                f"{LONG_RUN_SECONDS / 60:g} min; {info(model).cost:g} s per position of "
+                f"{format_seconds(seconds)} (more than "
+                f"{LONG_RUN_SECONDS / 60:g} min; {cost:.3g} s per position of "
                 f"{model}); Ctrl-C stops it and writes nothing; fewer --realisations, a "
                 "shorter --length or a cheaper --model take less",
                 file=sys.stderr,

@@ -615,3 +615,22 @@ def test_table_warns_before_a_long_run(tmp_path, capsys, monkeypatch):
     argv = ["table", "--model", "window", "--length", "0.1m", "--realisations", "1"]
     assert run([*argv, "--out", str(tmp_path)]) == 0
     assert "warning: this table is expected to take about 19 min" in capsys.readouterr().err
+
+
+def test_table_estimates_a_model_on_its_first_realisation(tmp_path, capsys, monkeypatch):
+    """A model with a cost estimate on the profile (the elastic line: its N follows the
+    roughness) shall be estimated on the first realisation of the spectrum, and that
+    estimate shall drive the long-run warning (here planted: 1 s per position)."""
+    seen = []
+
+    def planted(scene, x, r, **kw):
+        seen.append((scene.load, x.size, float(np.std(r))))
+        return 1.0
+
+    monkeypatch.setattr(elastic_line, "cost_per_position", planted)
+    argv = ["table", "--model", "elastic_line", "--length", "0.1m", "--realisations", "1"]
+    assert run([*argv, "--out", str(tmp_path)]) == 0
+    err = capsys.readouterr().err
+    assert "elastic_line costs 1 s per position on the first realisation" in err
+    assert "warning: this table is expected to take about" in err
+    assert any(load == 50e3 and std > 0 for load, _, std in seen)
