@@ -52,6 +52,7 @@ from .errors import ContactEdgeError, raise_unterminated
 from .scene import Scene
 
 __all__ = [
+    "GEOMETRIC_LIFT_MISSED",
     "MAX_WINDOW",
     "Options",
     "MattressParameters",
@@ -66,6 +67,11 @@ __all__ = [
 #: Largest integration half-window a'/a: a position whose window-end sample is in
 #: contact is solved again with its window doubled, up to this; beyond, ContactEdgeError.
 MAX_WINDOW = 20.0
+#: Fraction of the wheel's geometric lift the model misses: its springs sit under a
+#: wheel of radius R_m = R/2 (Eq. 10), whose lift on a slope s is R s^2 / 4, half the
+#: true R s^2 / 2 (16 um below the FE on the dipped joint's slopes); read by
+#: :mod:`validation.select`.
+GEOMETRIC_LIFT_MISSED = 0.5
 
 
 @dataclass(frozen=True)

@@ -90,6 +90,7 @@ from ._calls import same_call_as
 from .scene import Scene
 
 __all__ = [
+    "GEOMETRIC_LIFT_MISSED",
     "DEFAULT_ALPHA",
     "MAX_ALPHA",
     "Options",
@@ -99,6 +100,11 @@ __all__ = [
     "equivalent_roughness",
     "blocked_force",
 ]
+
+#: Fraction of the wheel's geometric lift the model misses (a linear filter of r under the
+#: wheel centre, as the window: all of R s^2 / 2 on a slope s, 33 um on the dipped joint's
+#: slopes against the FE); read by :mod:`validation.select`.
+GEOMETRIC_LIFT_MISSED = 1.0
 
 #: Default lateral decorrelation parameter (seed Fig. 3); see the module notes.
 DEFAULT_ALPHA = 0.1

@@ -33,7 +33,19 @@ from . import _lines
 from . import _validate as v
 from .scene import Scene
 
-__all__ = ["Options", "transfer", "equivalent_roughness", "blocked_force", "time_domain_law"]
+__all__ = [
+    "GEOMETRIC_LIFT_MISSED",
+    "Options",
+    "transfer",
+    "equivalent_roughness",
+    "blocked_force",
+    "time_domain_law",
+]
+
+#: Fraction of the wheel's geometric lift the model misses: it averages r under the wheel
+#: centre and never shifts the contact, so on a slope s it misses all of R s^2 / 2 (32 um
+#: on the dipped joint's slopes against the FE); read by :mod:`validation.select`.
+GEOMETRIC_LIFT_MISSED = 1.0
 
 
 @dataclass(frozen=True)

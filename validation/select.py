@@ -11,10 +11,27 @@ Each map cell names the reference it was measured against (the finite elements w
 a stored Fig. 6 case holds them, :mod:`validation.stability`); the recommendation names
 the references behind each model's worst cell. The recommended model is the cheapest
 (registry cost per position, :func:`filters.models.cheapest_first`) whose error in every
-significant band is within the tolerance; if none of the mapped fast models meets it,
+significant band is within the tolerance and that the profile's geometry does not put out
+of the map's reach; if none of the mapped fast models meets it,
 the cheapest reference model is recommended (the Boussinesq solver: its agreement with
 the FE reference is checked in ``pytest validation/``), and the dearest reference model
 (the finite elements) for scenes beyond the map.
+
+The map is measured on cosines, whose bands each carry their own curvature ratio. A
+profile with steep slopes or a kink (a dipped joint, a weld) has band CRs the map calls
+gentle (the dipped joint of the README's examples: CR >= 7 in every significant band)
+while a wheel resting on it is lifted by the slope: a rigid wheel clears the roughness
+under its centre by B(x_c) (:func:`rigid_clearance`; R s^2 / 2 on a slope s), and a
+model that does not shift its contact misses a fraction f of that lift (module attribute
+``GEOMETRIC_LIFT_MISSED``: 1 for the window and Remington, 1/2 for the mattress, absent
+for the models with the true wheel geometry). Such a model is not recommended where
+f max(B) > :data:`LIFT_LIMIT` delta0, whatever its mapped error. The limit lies between
+what was measured (2026-12-17, 50 kN, R = 0.46 m; B against delta0 and the window's band
+error): the CNOSSOS-EU rail spectrum 0.059 delta0, window within 0.34 dB of the elastic
+line in every band; a CR 1 cosine 0.11 delta0, 0.47 dB against the FE; the cast-iron block
+wheel spectrum 0.40 delta0, 2.7 dB off the elastic line at 10 mm; the dipped joint (3 mm,
+0.5 m) 0.54 delta0, 21 dB off the FE (the mattress 8.3 dB); a CR 0.3 cosine 0.83 delta0,
+5.0 dB.
 """
 
 from __future__ import annotations
@@ -26,12 +43,18 @@ import numpy as np
 
 from filters import _validate as v
 from filters import bands
-from filters.models import cheapest_first, info, names
+from filters.models import cheapest_first, get_model, info, names
 from filters.scene import Scene
 
 from . import stability, store
 
-__all__ = ["Recommendation", "recommend", "roughness_regime"]
+__all__ = ["LIFT_LIMIT", "Recommendation", "recommend", "rigid_clearance", "roughness_regime"]
+
+#: Largest missed geometric lift f max(B) of a recommended model [delta0] (module
+#: docstring: between 0.11, fine, and 0.27-0.54, 8-21 dB off, measured).
+LIFT_LIMIT = 0.2
+#: Reach of the rigid wheel either side of its centre in :func:`rigid_clearance` [a].
+CLEARANCE_REACH = 3.0
 
 
 @dataclass(frozen=True)
@@ -52,6 +75,10 @@ class Recommendation:
     references : dict
         Per mapped model, the reference of the map cell that gave its largest error ("" if
         none).
+    clearance : float
+        Largest rigid-wheel clearance max(B) of the profile [m] (:func:`rigid_clearance`).
+    lift_excluded : dict
+        The mapped models left out for their missed lift f max(B) [m] > LIFT_LIMIT delta0.
     """
 
     model: str
@@ -60,6 +87,40 @@ class Recommendation:
     bands: np.ndarray
     curvature_ratios: np.ndarray
     references: dict = field(default_factory=dict)
+    clearance: float = float("nan")
+    lift_excluded: dict = field(default_factory=dict)
+
+
+def rigid_clearance(scene: Scene, x, r, *, reach: float = CLEARANCE_REACH) -> np.ndarray:
+    """Clearance of a rigid wheel resting on the roughness under its centre [m].
+
+    B(x_c) = max over |x - x_c| <= reach a of [r(x) - (x - x_c)^2 / (2R)] - r(x_c), at
+    every sample x_c at least ``reach`` a from the ends: 0 where the wheel's lowest point
+    touches (a cosine of CR > 1 at its crests and troughs), R s^2 / 2 on a constant slope
+    s (the wheel touches upslope at s R), the bridging depth over a trough sharper than
+    the wheel. Memory O(len(x)).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> s = Scene(load=50e3)
+    >>> x = np.arange(4000) * s.semi_length / 80
+    >>> b = rigid_clearance(s, x, 0.01 * x)  # slope 0.01: R s^2 / 2 = 23 um
+    >>> round(float(b.max()) * 1e6, 2), round(0.46 * 0.01**2 / 2 * 1e6, 2)
+    (23.0, 23.0)
+    """
+    x, r, dx = v.profile(x, r)
+    m = int(round(v.positive("reach", reach) * scene.semi_length / dx))
+    if x.size < 2 * m + 1:
+        raise ValueError(
+            f"the profile ({x.size} samples) is shorter than the wheel's reach of "
+            f"{2 * m + 1} samples ({reach:g} a each side)"
+        )
+    n = x.size - 2 * m
+    top = np.full(n, -np.inf)
+    for j in range(-m, m + 1):
+        np.maximum(top, r[m + j : m + j + n] - (j * dx) ** 2 / (2.0 * scene.wheel_radius), out=top)
+    return top - r[m : m + n]
 
 
 def roughness_regime(
@@ -123,11 +184,33 @@ def recommend(
                 refs[model] = m["references"][int(m["reference"][k])]
             worst = max(worst, float(e))
         errors[model] = worst
+    clearance = float(rigid_clearance(scene, x, r).max())
+    lifted = {}
+    for model in errors:
+        missed = float(getattr(get_model(model), "GEOMETRIC_LIFT_MISSED", 0.0)) * clearance
+        if missed > LIFT_LIMIT * scene.approach:
+            lifted[model] = missed
+
+    def why_not(mm: str) -> str:
+        if mm in lifted:
+            return (
+                f"{mm} misses {lifted[mm] * 1e6:.3g} um of geometric lift "
+                f"({lifted[mm] / scene.approach:.2g} delta0 > {LIFT_LIMIT:g} delta0)"
+            )
+        return f"{mm} {errors[mm]:.2g} dB"
+
+    lift_note = (
+        f"; a rigid wheel clears this roughness by up to {clearance * 1e6:.3g} um (slopes "
+        "or a kink: beyond what the cosine map holds for the models that miss that lift)"
+        if lifted
+        else ""
+    )
+
     order = cheapest_first(names())
     for model in order:
-        if model in errors and errors[model] <= tol:
+        if model in errors and errors[model] <= tol and model not in lifted:
             cheaper = ", ".join(
-                f"{mm} {errors[mm]:.2g} dB" for mm in order[: order.index(model)] if mm in errors
+                why_not(mm) for mm in order[: order.index(model)] if mm in errors
             )
             reason = (
                 f"{model}: its largest mapped band error over the significant bands "
@@ -139,8 +222,11 @@ def recommend(
                     if cheaper
                     else "; it is the cheapest model"
                 )
+                + lift_note
             )
-            return Recommendation(model, reason, errors, centres, crs, refs)
+            return Recommendation(
+                model, reason, errors, centres, crs, refs, clearance, dict(lifted)
+            )
     references = cheapest_first(names(reference=True))
     if crs.min() < map_crs.min():
         model = references[-1]
@@ -153,7 +239,8 @@ def recommend(
         model = references[0]
         reason = (
             "no mapped fast model meets the tolerance ("
-            + ", ".join(f"{mm} {e:.2g} dB" for mm, e in errors.items())
+            + ", ".join(why_not(mm) for mm in errors)
             + f"): use model {model!r} ({info(model).title})"
+            + lift_note
         )
-    return Recommendation(model, reason, errors, centres, crs, refs)
+    return Recommendation(model, reason, errors, centres, crs, refs, clearance, dict(lifted))

@@ -85,6 +85,43 @@ def test_selection_picks_the_window_for_gentle_long_roughness(refdir):
     assert rec.model == "window", rec.reason
 
 
+def test_selection_refuses_models_that_miss_the_lift_on_a_dipped_joint(refdir):
+    """On the dipped joint (3 mm, 0.5 m, 50 kN; its band CRs are all >= 7, where the
+    cosine map calls the window exact) the window, Remington and the mattress miss the
+    wheel's geometric lift on the slopes (32, 33 and 16 um below the FE, band levels
+    8-21 dB off it: the accuracy tables of validation/test_elastic_line.py) and shall not
+    be recommended at 1 dB; the pick shall be the elastic line (0.03 dB against the FE
+    there), and the reason shall name the lift."""
+    s = Scene(wheel_radius=0.46, load=50e3)
+    x, r, _ = cases.dipped_profile(s)
+    rec = select.recommend(s, x, r, tolerance_dB=1.0, directory=refdir)
+    assert rec.model == "elastic_line", rec.reason
+    assert set(rec.lift_excluded) == {"window", "remington", "mattress"}, rec
+    # R s^2 / 2 with the joint's largest slope 2 h / l (seed Eq. 16), within 2 %: the
+    # slope falls by s R / l = 1 % between the cusp and where the wheel touches
+    assert rec.clearance == pytest.approx(0.46 * (2 * 3e-3 / 0.5) ** 2 / 2, rel=0.02)
+    assert "geometric lift" in rec.reason and "mattress misses" in rec.reason
+
+
+def test_rigid_clearance_on_a_slope_and_a_gentle_cosine():
+    """The rigid wheel's clearance shall be R s^2 / 2 on a constant slope s (to the
+    sampling, dx^2 / (2R)) and 0 on a cosine whose curvature ratio exceeds 1 at the
+    crests and troughs (to rounding)."""
+    s = Scene(wheel_radius=0.46, load=50e3)
+    dx = s.semi_length / 80
+    x = np.arange(6000) * dx
+    for slope in (0.002, 0.01, 0.02):
+        b = select.rigid_clearance(s, x, slope * x)
+        assert_allclose(b, 0.46 * slope**2 / 2, rtol=0, atol=dx**2 / (2 * 0.46))
+    lam = 6 * s.semi_length
+    amp = roughness.amplitude_for_curvature_ratio(
+        wavelength=lam, curvature_ratio=10.0, wheel_radius=0.46
+    )
+    b = select.rigid_clearance(s, x, roughness.cosine(x, amplitude=amp, wavelength=lam))
+    crest = np.isclose(np.cos(2 * np.pi * x[240:-240] / lam), 1.0, atol=1e-6)
+    assert crest.any() and np.all(np.abs(b[crest]) <= 1e-15)
+
+
 def test_selection_refuses_fast_models_where_the_trough_is_lost(refdir):
     """A steep cosine (CR about 0.3 at f_ND 0.5) shall not be given one of the seed's fast
     filters (window, mattress, Remington: 3-5 dB off the FE there, stability map) at a
