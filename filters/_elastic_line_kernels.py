@@ -97,7 +97,7 @@ KAP_STEP = 2.0
 #: no step halves the KKT residual, the state is accepted if that residual is within
 #: FLOOR_TOL times the tolerance (measured: 2.7 tol at the position of the block-braked
 #: wheel roughness where the sweep stopped with "no descent step", N = 24, 73 strips in
-#: range; 1e-8 delta_ref is then about 3e-14 m).
+#: range; FLOOR_TOL tol delta_ref is then 3.9e-12 m at 25 kN, tol = 1e-8).
 FLOOR_EPS = 64.0 * 2.220446049250313e-16
 FLOOR_TOL = 10.0
 

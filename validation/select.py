@@ -11,8 +11,8 @@ Each map cell names the reference it was measured against (the finite elements w
 a stored Fig. 6 case holds them, :mod:`validation.stability`); the recommendation names
 the references behind each model's worst cell. The recommended model is the cheapest
 (registry cost per position, :func:`filters.models.cheapest_first`) whose error in every
-significant band is within the tolerance and that the profile's geometry does not put out
-of the map's reach; if none of the mapped fast models meets it,
+significant band is within the tolerance and whose missed geometric lift on the profile
+is within :data:`LIFT_LIMIT` (below); if none of the mapped fast models meets it,
 the cheapest reference model is recommended (the Boussinesq solver: its agreement with
 the FE reference is checked in ``pytest validation/``), and the dearest reference model
 (the finite elements) for scenes beyond the map.
