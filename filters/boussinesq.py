@@ -30,6 +30,10 @@ as absent) and aligned with the profile samples (hx = k dx, or dx/m with the
 profile interpolated linearly between samples). The grid covers ``window``
 Hertz semi-axes each side of the wheel centre and moves with the wheel; when
 the pressure reaches its edge the window grows by 25 % and the message says so.
+Across the rail the grid may reach beyond the outermost lateral lines, whose roughness
+is held there: it enters only where the surfaces touch, so a contact that stays within
+the lines (checked at every position, ContactEdgeError otherwise) is the one explicit
+lines out there with that roughness would give (``tests/filters/test_boussinesq.py``).
 Planes of symmetry are used: y = 0 for line roughness, x = x_c when the
 roughness is even about the wheel centre (smooth rail, crest or trough of a
 cosine). ``resolution`` is the one accuracy knob: the Hertz load at imposed
@@ -364,14 +368,27 @@ class _Problem:
                 f"[{self.x[0]:.6g}, {self.x[-1]:.6g}] m: give a longer profile or positions "
                 "further from its ends"
             )
-        if self.lateral is not None:
-            hw = window[1] * self.scene.semi_width
-            if self.lateral[0] > -hw or self.lateral[-1] < hw:
-                raise ContactEdgeError(
-                    f"lateral covers [{self.lateral[0]:.6g}, {self.lateral[-1]:.6g}] m but the "
-                    f"grid needs [-{hw:.6g}, {hw:.6g}] m (window = {window[1]:.3g} semi-widths): "
-                    "give lines further across the rail"
-                )
+        # the grid may reach beyond the outermost lateral lines (their roughness held
+        # there: it enters only where the surfaces touch, checked after the solve by
+        # contact_within_lines); that the lines span the nominal contact +-b is checked
+        # with the input (filters._validate.lateral_lines)
+
+    def contact_within_lines(self, g: _Grid, pressure: np.ndarray, xc: float) -> None:
+        """ContactEdgeError where the contact reaches beyond the outermost lateral line
+        (there the roughness is the held edge line's, not a measurement)."""
+        if self.lateral is None:
+            return
+        loaded = np.flatnonzero(np.any(pressure > 0.0, axis=0))
+        if not loaded.size:
+            return
+        lo, hi = float(g.eta[loaded[0]]), float(g.eta[loaded[-1]])
+        tol = 1e-9 * self.hy
+        if lo < self.lateral[0] - tol or hi > self.lateral[-1] + tol:
+            raise ContactEdgeError(
+                f"the contact at x_c = {xc:.6g} m spans y = [{lo:.6g}, {hi:.6g}] m, beyond the "
+                f"outermost lateral lines ({self.lateral[0]:.6g}, {self.lateral[-1]:.6g} m): "
+                "give lines further across the rail"
+            )
 
     def roughness(self, g: _Grid, xc: float) -> np.ndarray:
         if self.x is None:
@@ -446,6 +463,7 @@ class _Problem:
                 )
             edge = g.touches_edge(out.pressure)
             if not any(edge):
+                self.contact_within_lines(g, out.pressure, xc)
                 return g, out, iterations, window, grown
             new = tuple(
                 min(wk * 1.25, MAX_WINDOW) if ek else wk
@@ -584,8 +602,9 @@ def solve(
         Wheel-centre position x_c [m], at least ``window`` semi-lengths inside the
         profile ends.
     lateral : array_like or None
-        Uniform lateral positions of the columns of a 2-D r [m]; they must cover
-        +-``window`` Hertz semi-widths.
+        Uniform lateral positions of the columns of a 2-D r [m]; they must span the
+        nominal contact +-b and the contact found (the grid may reach beyond them: the
+        outermost lines' roughness is held there, where the surfaces do not touch).
     mode : {"load", "approach"}
         "load": the load is P0 and the approach is found; "approach": the approach is
         delta0 and the load is found (blocked force).
@@ -611,7 +630,8 @@ def solve(
     ConvergenceError
         The residual did not reach ``tol`` in ``max_iter`` iterations.
     ContactEdgeError
-        The grid needs more profile (or lateral coverage) than given.
+        The grid needs more profile than given, or the contact reaches beyond the
+        outermost lateral lines.
     ResolutionError
         The profile sampling is too coarse for the contact.
 

@@ -356,6 +356,37 @@ def test_bad_inputs():
         boussinesq.solve(s, max_iter=3)
 
 
+def test_lines_need_only_hold_the_contact_not_the_grid():
+    """Lateral lines that span the contact but not the solver's grid (EN 15610-style lines
+    at +-8 mm at 50 kN, where the grid needs +-8.3 mm) shall be accepted, the outermost
+    lines' roughness held beyond them: the same q as with those lines repeated 8 mm
+    further out (to 1e-18 m: the same roughness on the same grid). A contact reaching
+    beyond the outermost lines (lines at +-6 mm, one raised 40 um) shall raise
+    ContactEdgeError naming them, and lines short of the nominal contact +-b be refused."""
+    s = Scene(load=50e3)
+    a = s.semi_length
+    x = np.arange(2000) * a / 20
+    rng = np.random.default_rng(5)
+    lines = [np.convolve(rng.normal(0, 2e-6, x.size), np.ones(40) / 40, "same") for _ in "abc"]
+    pos = x[1000:1006]
+    q3 = boussinesq.equivalent_roughness(
+        s, x, np.stack(lines, axis=1), positions=pos, lateral=[-8e-3, 0.0, 8e-3]
+    )
+    held = np.stack([lines[0], *lines, lines[2]], axis=1)
+    q5 = boussinesq.equivalent_roughness(
+        s, x, held, positions=pos, lateral=[-16e-3, -8e-3, 0.0, 8e-3, 16e-3]
+    )
+    assert_allclose(q3, q5, rtol=0, atol=1e-18)
+    raised = np.stack(lines, axis=1)
+    raised[:, 2] += 40e-6
+    with pytest.raises(ContactEdgeError, match="beyond the outermost lateral lines"):
+        boussinesq.equivalent_roughness(s, x, raised, positions=pos, lateral=[-6e-3, 0.0, 6e-3])
+    with pytest.raises(ContactEdgeError, match="nominal contact"):
+        boussinesq.equivalent_roughness(
+            s, x, np.stack(lines, axis=1), positions=pos, lateral=[-4e-3, 0.0, 4e-3]
+        )
+
+
 @pytest.mark.peer
 # The peers raise DeprecationWarnings of their own under numpy 2.5 (ContactMechanics 1.8
 # sets ndarray.shape; SurfaceTopography deprecates `Sq`): their code, not ours.
