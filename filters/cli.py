@@ -74,7 +74,7 @@ from ._cli import (
 )
 from ._io import scene_comment as _scene_comment
 from ._io import write_csv as _write_csv
-from .models import MODELS, cheapest_first, info, names, profile_cost
+from .models import MODELS, cheapest_first, get_model, info, names, profile_cost
 from .scene import STEEL_E, STEEL_NU, Scene
 
 __all__ = [
@@ -1322,9 +1322,9 @@ def _table_profile_costs(args: argparse.Namespace, plan, model: str) -> list[flo
     first realisation of the spectrum, for a model with a profile estimate (else [])."""
     from . import random_field, table
 
-    x = np.arange(plan.samples) * plan.dx
-    if profile_cost(model, plan.scenes[0], x[:64], np.zeros(64)) is None:
+    if not hasattr(get_model(model), "cost_per_position"):  # the hook of profile_cost
         return []
+    x = np.arange(plan.samples) * plan.dx
     r = random_field.realisations(
         1, x, [0.0], spectrum=args.spectrum, alpha=table.ALPHA, seed=args.seed
     )[0][:, 0]
