@@ -74,7 +74,7 @@ from ._cli import (
 )
 from ._io import scene_comment as _scene_comment
 from ._io import write_csv as _write_csv
-from .models import MODELS, cheapest_first, get_model, info, names, profile_cost
+from .models import MODELS, cheapest_first, info, names, profile_cost
 from .scene import STEEL_E, STEEL_NU, Scene
 
 __all__ = [
@@ -1282,8 +1282,6 @@ def _table_model_choice(args, select, probe) -> str:
     """The table's model: the given one, or the selector's pick for every pair on the
     table's first realisation (its centre line) on the grid of ``probe`` (a plan of the
     table), with the reasons on stderr."""
-    from . import random_field, table
-
     tolerance = _tolerance([args.model], args.tolerance, "--model")
     if args.model != "auto":
         print(f"contact-filters: table: model {args.model} (given)", file=sys.stderr)
@@ -1293,10 +1291,7 @@ def _table_model_choice(args, select, probe) -> str:
             "--model auto needs the model selector of the application (validation.select; "
             "run the contact-filters command); give --model NAME instead"
         )
-    x = np.arange(probe.samples) * probe.dx
-    r = random_field.realisations(
-        1, x, [0.0], spectrum=args.spectrum, alpha=table.ALPHA, seed=args.seed
-    )[0][:, 0]
+    x, r = _first_realisation(args, probe)
     picks = []
     for d, p_, scene in zip(probe.wheel_diameters, probe.loads, probe.scenes, strict=True):
         label = f"D = {d * 1e3:g} mm, P = {p_ / 1e3:g} kN"
@@ -1317,18 +1312,24 @@ def _table_model_choice(args, select, probe) -> str:
     return chosen
 
 
-def _table_profile_costs(args: argparse.Namespace, plan, model: str) -> list[float]:
-    """The cost per position [s] of ``model`` for each (diameter, load) of ``plan`` on the
-    first realisation of the spectrum, for a model with a profile estimate (else [])."""
+def _first_realisation(args: argparse.Namespace, plan) -> tuple[np.ndarray, np.ndarray]:
+    """The grid x [m] of ``plan`` and the first realisation r [m] of ``--spectrum`` on it
+    (the line at y = 0), as the table computes it."""
     from . import random_field, table
 
-    if not hasattr(get_model(model), "cost_per_position"):  # the hook of profile_cost
-        return []
     x = np.arange(plan.samples) * plan.dx
     r = random_field.realisations(
         1, x, [0.0], spectrum=args.spectrum, alpha=table.ALPHA, seed=args.seed
     )[0][:, 0]
-    return [profile_cost(model, scene, x, r) for scene in plan.scenes]
+    return x, r
+
+
+def _table_profile_costs(args: argparse.Namespace, plan, model: str) -> list[float]:
+    """The cost per position [s] of ``model`` for each (diameter, load) of ``plan`` on the
+    first realisation of the spectrum, for a model with a profile estimate (else [])."""
+    x, r = _first_realisation(args, plan)
+    costs = [profile_cost(model, scene, x, r) for scene in plan.scenes]
+    return [] if None in costs else costs
 
 
 def _cmd_table(args: argparse.Namespace, *, plot=None, select=None) -> int:
