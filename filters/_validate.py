@@ -225,7 +225,8 @@ def positions(positions, x: np.ndarray, half_window: float) -> np.ndarray:
     if bad.any():
         i = int(np.flatnonzero(bad)[0])
         raise ValueError(
-            f"positions[{i}] = {float(p[i])!r} m is outside the allowed range [{lo:.6g}, {hi:.6g}] m "
+            f"positions[{i}] = {float(p[i])!r} m is outside the allowed range "
+            f"[{lo:.6g}, {hi:.6g}] m "
             f"(the profile less a half window of {half_window:.4g} m at each end)"
         )
     return p

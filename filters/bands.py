@@ -386,7 +386,8 @@ def _check_centres(centres) -> np.ndarray:
             i = int(np.flatnonzero(ratio < 10.0**0.1 * (1.0 - 1e-9))[0])
             raise ValueError(
                 "centres must be ascending and at least one one-third-octave apart "
-                f"(ratio >= 10^0.1); centres[{i}] = {float(c[i])!r}, centres[{i + 1}] = {float(c[i + 1])!r}"
+                f"(ratio >= 10^0.1); centres[{i}] = {float(c[i])!r}, "
+                f"centres[{i + 1}] = {float(c[i + 1])!r}"
             )
     return c
 
@@ -1068,7 +1069,9 @@ def smooth_filter(
         raise ValueError(f"f must be > 0; f[0] = {float(f[0])!r}")
     if not np.all(np.diff(f) > 0):
         i = int(np.flatnonzero(np.diff(f) <= 0)[0])
-        raise ValueError(f"f must be strictly increasing; f[{i + 1}] = {float(f[i + 1])!r} <= f[{i}]")
+        raise ValueError(
+            f"f must be strictly increasing; f[{i + 1}] = {float(f[i + 1])!r} <= f[{i}]"
+        )
     if centres is None:
         c = band_centres(f[0] * 10.0**_HALF_BAND, f[-1] * 10.0**-_HALF_BAND)
         if c.size:

@@ -616,7 +616,9 @@ def _uniformise(
     d, z = d[order], z[order]
     if np.any(np.diff(d) <= 0):
         i = int(np.flatnonzero(np.diff(d) <= 0)[0])
-        raise ValueError(f"{name}: distance {float(d[i])!r} m appears more than once; cannot resample")
+        raise ValueError(
+            f"{name}: distance {float(d[i])!r} m appears more than once; cannot resample"
+        )
     dx = float(np.median(np.diff(d))) if spacing is None else v.positive("spacing", spacing)
     n = int(math.floor((d[-1] - d[0]) / dx * (1 + 1e-12))) + 1
     xg = d[0] + dx * np.arange(n)

@@ -209,9 +209,7 @@ def recommend(
     order = cheapest_first(names())
     for model in order:
         if model in errors and errors[model] <= tol and model not in lifted:
-            cheaper = ", ".join(
-                why_not(mm) for mm in order[: order.index(model)] if mm in errors
-            )
+            cheaper = ", ".join(why_not(mm) for mm in order[: order.index(model)] if mm in errors)
             reason = (
                 f"{model}: its largest mapped band error over the significant bands "
                 f"(f_ND {centres.min():.2g}-{centres.max():.2g}, CR down to "

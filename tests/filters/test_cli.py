@@ -464,9 +464,7 @@ def test_fast_model_with_a_long_estimate_on_the_profile_is_announced(capsys):
     reaches ANNOUNCE_SECONDS (the elastic line on rough profiles: N raised to 24, about
     2.5 ms per position and question), and stay silent below it."""
     assert models.info("elastic_line").fast
-    cli._announce_work(
-        {"elastic_line": (17610, 2)}, keeps=False, costs={"elastic_line": 2.5e-3}
-    )
+    cli._announce_work({"elastic_line": (17610, 2)}, keeps=False, costs={"elastic_line": 2.5e-3})
     err = capsys.readouterr().err
     assert "elastic_line: 17610 positions x 2 questions x 0.0025 s (estimated on this " in err
     assert "about 88 s" in err
