@@ -227,8 +227,10 @@ def build_app_parser() -> argparse.ArgumentParser:
         description=(
             "Wheel/rail contact filters for rolling-noise prediction: equivalent roughness at "
             "constant load, blocked force at imposed approach and one-third-octave filter "
-            "effects from the window, 2-D mattress, Remington (and, where installed, "
-            "Boussinesq, 3-D DPRS and finite-element) models. All quantities in SI units."
+            "effects from the window, 2-D mattress, Remington, elastic line (the wheel's "
+            "true geometry on an elastic half-space line: right where the seed's filters fail) "
+            "and, where installed, Boussinesq, 3-D DPRS and finite-element models. All "
+            "quantities in SI units."
         ),
         epilog="Example: contact-filters filter --shape dipped --load 50e3 --out out/dipped",
     )
