@@ -47,6 +47,7 @@ from threadpoolctl import threadpool_limits
 from filters.errors import ContactEdgeError, ConvergenceError
 
 from .complementarity import FaceSolution, solve_face
+from .memory import factor_memory_mb
 
 __all__ = ["FactorStats", "CondensedContact", "STRATEGIES", "spd_inverse"]
 
@@ -56,6 +57,8 @@ STRATEGIES = ("auto", "schur", "columns")
 
 #: Right-hand sides per multi-RHS block of the "columns" strategy.
 COLUMN_BLOCK = 64
+#: MUMPS INFOG(1) of a failed Fortran ALLOCATE (out of memory; MUMPS users' guide, sec. 8).
+MUMPS_ALLOCATION_FAILED = -13
 
 #: Far-field responses kept (one per wheel position of a group).
 FAR_CACHE = 8
@@ -283,10 +286,20 @@ class CondensedContact:
         failed = pc.getFailedReason()
         info = pc.getFactorMatrix().getMumpsInfog(1)
         if failed != PETSc.PC.FailedReason.NOERROR or info < 0:
+            reason = f"PC failed reason {failed}, MUMPS INFOG(1) = {info}"
+            if info == MUMPS_ALLOCATION_FAILED:
+                raise ConvergenceError(
+                    f"MUMPS could not allocate the LU factors of the elastic block "
+                    f"({self.model.dofs} DOFs, about "
+                    f"{factor_memory_mb(self.model.dofs) / 1024:.3g} GB by fem.memory): out "
+                    "of memory; remedy: lower resolution or per_wavelength, or run on more "
+                    "memory",
+                    reason=reason,
+                )
             raise ConvergenceError(
                 "MUMPS factorisation of the elastic block failed; remedy: check the mesh "
                 "and the boundary conditions, or raise mat_mumps_icntl_14",
-                reason=f"PC failed reason {failed}, MUMPS INFOG(1) = {info}",
+                reason=reason,
             )
 
     def _compliance_from_schur(self, lib) -> np.ndarray:

@@ -83,6 +83,7 @@ from filters.scene import Scene
 from meshes.block import TAGS, BlockLayout, MeshReport, build_flat_block, build_rough_block
 
 from .farfield import boussinesq_displacement
+from .memory import check_factor_memory
 from .options import METHODS, Options
 
 __all__ = ["METHODS", "ContactPatch", "SolverStats", "ContactResult", "ContactModel"]
@@ -355,6 +356,16 @@ class ContactModel:
         bs = V.dofmap.index_map_bs
         n_owned = V.dofmap.index_map.size_local
         self.dofs = V.dofmap.index_map.size_global * bs
+        lay = self.layout
+        check_factor_memory(
+            self.dofs,
+            hint=(
+                f" (elements of {lay.h_contact * 1e3:.3g} mm on the contact face: "
+                f"{lay.shortest_wavelength / lay.h_contact:.3g} per shortest wavelength "
+                f"{lay.shortest_wavelength * 1e3:.3g} mm of the roughness)"
+            ),
+            comm=self.comm,
+        )
 
         top = ft.find(TAGS["top"])
         far = np.concatenate([ft.find(TAGS["far"]), ft.find(TAGS["bottom"])])
