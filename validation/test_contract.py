@@ -54,6 +54,9 @@ class Contract:
         Relative tolerance on it.
     options : dict
         Keyword options of the contract runs.
+    shift : float
+        |q| [in delta0] and |F| [in P0] change allowed when roughness and positions move
+        together by whole samples (rounding, 1e-12, for a model on the sample grid).
     """
 
     smooth_q: float
@@ -62,6 +65,7 @@ class Contract:
     slope: float
     slope_rtol: float
     options: dict = dataclasses.field(default_factory=dict)
+    shift: float = 1e-12
 
 
 #: Contract numbers per registered model (loss of contact is one behaviour for all of
@@ -96,8 +100,12 @@ CONTRACT: dict[str, Contract] = {
     # Coarse FE (resolution 2): measured 3.5e-3 delta0 in q and 5.1e-3 in F on the smooth
     # rail (the stored coarse references are finer); bound 1 %. With two elements per a
     # a node entering contact steps the slope, so the lift is 5 % delta0 (its second-order
-    # term h/(4 delta0) = 1.25 %); measured slope 1.033, bound 5 %.
-    "fem": Contract(1e-2, 1e-2, 5e-2, 1.0, 5e-2, {"resolution": 2.0, "progress": False}),
+    # term h/(4 delta0) = 1.25 %); measured slope 1.033, bound 5 %. Its mesh does not
+    # move with the wheel, so a shift changes the discretisation: 2.0e-4 delta0 in q and
+    # 5.6e-4 P0 in F measured on the shift test's profile; bound its smooth-rail 1 %.
+    "fem": Contract(
+        1e-2, 1e-2, 5e-2, 1.0, 5e-2, {"resolution": 2.0, "progress": False}, shift=1e-2
+    ),
 }
 
 
@@ -209,6 +217,35 @@ def test_sign_convention_q_follows_r_at_long_wavelength(name):
     coarse FE's smooth-rail offset (0.04 A)."""
     q = answers(name)["qc"]
     assert q[0] > 0.9 * AMPLITUDE and q[1] < -0.9 * AMPLITUDE, q / AMPLITUDE
+
+
+@pytest.mark.parametrize("name", ALL)
+def test_moving_roughness_and_wheel_together_changes_nothing(name):
+    """Roughness and wheel positions shifted together by 1, 7 and 200 samples (the FE, at
+    8 s a shift: 7) shall give the same q and F (CONTRACT: shift): no model may depend on
+    where the profile starts. The
+    roughness (three cosines of 4.3 a to 11 a, 1 um) is tapered to zero beyond +-20 a, so
+    the shift moves no roughness past the profile's ends (Remington's filter, whose
+    kernel has no finite reach, moves by 1e-6 delta0 when it does)."""
+    mod, c = models.get_model(name), contract(name)
+    taper = np.where(np.abs(X) < 20 * A, np.cos(np.pi * X / (40 * A)) ** 2, 0.0)
+    r = (
+        1e-6
+        * taper
+        * (
+            np.cos(2 * np.pi * X / (4.3 * A))
+            + 0.7 * np.sin(2 * np.pi * X / (6.1 * A) + 0.4)
+            + 0.5 * np.cos(2 * np.pi * X / (11 * A))
+        )
+    )
+    pos = np.array([0.35]) * A if _marks(name) else np.array([-3.0, 0.35, 2.0]) * A
+    for fn, scale in ((mod.equivalent_roughness, D0), (mod.blocked_force, P0)):
+        here = np.asarray(fn(SCENE, X, r, positions=pos, **c.options))
+        for shift in (7,) if _marks(name) else (1, 7, 200):
+            there = fn(SCENE, X, np.roll(r, shift), positions=pos + shift * DX, **c.options)
+            assert_allclose(
+                np.asarray(there), here, rtol=0, atol=c.shift * scale, err_msg=f"{fn} {shift}"
+            )
 
 
 # --- bad input ---------------------------------------------------------------------------

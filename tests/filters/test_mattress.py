@@ -258,20 +258,6 @@ def test_lateral_uses_line_nearest_centre():
 
 
 @settings(max_examples=20, deadline=None)
-@given(shift=st.integers(1, 200), seed=st.integers(0, 2**16))
-def test_shift_invariance(shift, seed):
-    """Shifting r and the positions together by whole samples shall leave q unchanged."""
-    rng = np.random.default_rng(seed)
-    x = grid(900)
-    r = rng.normal(0, 3e-6, x.size)
-    r2 = np.concatenate([np.zeros(shift), r[:-shift]])
-    xc = x[200:480:13]
-    q = mattress.equivalent_roughness(SCENE, x, r, positions=xc)
-    q2 = mattress.equivalent_roughness(SCENE, x, r2, positions=x[200 + shift : 480 + shift : 13])
-    assert_allclose(q2, q, rtol=0, atol=1e-15, err_msg="not shift invariant")
-
-
-@settings(max_examples=20, deadline=None)
 @given(seed=st.integers(0, 2**16), height=st.floats(1e-8, 3e-5), offset=st.floats(-1e-4, 1e-4))
 def test_monotone_in_roughness_and_offset(seed, height, offset):
     """Raising r anywhere shall not lower q, and a uniform offset c shall add c to q."""

@@ -150,20 +150,6 @@ def test_linearity(alpha, beta, seed):
     assert_allclose(q, alpha * q1 + beta * q2, rtol=0, atol=1e-19, err_msg="not linear")
 
 
-@settings(max_examples=25, deadline=None)
-@given(shift=st.integers(1, 150), seed=st.integers(0, 2**16))
-def test_shift_invariance(shift, seed):
-    """Shifting the roughness and the positions together shall leave q unchanged."""
-    rng = np.random.default_rng(seed)
-    x = grid(600)
-    r = rng.normal(0, 1e-6, x.size)
-    r2 = np.concatenate([np.zeros(shift), r[:-shift]])
-    xc = rng.uniform(x[0] + A_SEMI, x[-1] - A_SEMI - shift * DX, 5)
-    q = window.equivalent_roughness(SCENE, x, r, positions=xc)
-    q2 = window.equivalent_roughness(SCENE, x, r2, positions=xc + shift * DX)
-    assert_allclose(q2, q, rtol=0, atol=1e-17, err_msg="not shift invariant")
-
-
 X = grid(1001)
 R0 = np.zeros(X.size)
 
