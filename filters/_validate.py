@@ -147,20 +147,53 @@ def increasing(name: str, x: np.ndarray) -> np.ndarray:
     return d
 
 
+#: Largest rounding of a grid stored in a floating type narrower than float64 (float32),
+#: relative to its spacing, that :func:`uniform_grid` accepts (and snaps onto the grid).
+NARROW_FLOAT_MAX_ROUNDING = 1e-2
+
+
+def float_eps(value) -> float:
+    """Machine epsilon of ``value``'s floating dtype when narrower than float64, else 0."""
+    dtype = getattr(value, "dtype", None)
+    if dtype is None or not np.issubdtype(dtype, np.floating):
+        return 0.0
+    eps = float(np.finfo(dtype).eps)
+    return eps if eps > np.finfo(np.float64).eps else 0.0
+
+
 def uniform_grid(name: str, x) -> tuple[np.ndarray, float]:
-    """Check a strictly increasing, uniformly spaced 1-D grid; return (x, dx)."""
+    """Check a strictly increasing, uniformly spaced 1-D grid; return (x, dx) in float64.
+
+    The spacing may vary by :data:`UNIFORM_RTOL` of dx. A grid stored in a narrower
+    floating type (float32) carries the rounding of that type, up to ``eps |x|`` per
+    difference (about 1e-8 m at |x| = 0.1 m in float32, more than the tolerance at fine
+    spacings): it is accepted when its spacing varies by no more than twice that rounding
+    and the rounding is at most :data:`NARROW_FLOAT_MAX_ROUNDING` of dx, and returned as
+    the exact float64 grid ``x[0] + i dx`` through its ends.
+    """
+    eps = float_eps(x)
     x = finite_array(name, x)
     if x.size < 2:
         raise ValueError(f"{name} needs at least 2 samples, got {x.size}")
     d = increasing(name, x)
     dx = (x[-1] - x[0]) / (x.size - 1)
     dev = np.max(np.abs(d - dx))
-    if dev > UNIFORM_RTOL * dx + 1e-15:
+    if dev <= UNIFORM_RTOL * dx + 1e-15:
+        return x, float(dx)
+    rounding = 2.0 * eps * float(max(abs(x[0]), abs(x[-1])))
+    if eps and dev <= rounding:
+        if rounding <= NARROW_FLOAT_MAX_ROUNDING * dx:
+            return x[0] + dx * np.arange(x.size), float(dx)
         raise ValueError(
-            f"{name} must be uniformly spaced (relative deviation <= {UNIFORM_RTOL:g}); "
-            f"spacing varies by {dev:.3e} m about dx = {dx:.6e} m: resample onto a uniform grid"
+            f"{name} holds {x.size} samples at dx = {dx:.6e} m in a floating type of "
+            f"precision {eps:.3g}: its rounding ({rounding:.3e} m) exceeds "
+            f"{NARROW_FLOAT_MAX_ROUNDING:g} of the spacing, so the grid is no longer known: "
+            f"pass {name} as float64 (e.g. x0 + dx * np.arange(n))"
         )
-    return x, float(dx)
+    raise ValueError(
+        f"{name} must be uniformly spaced (relative deviation <= {UNIFORM_RTOL:g}); "
+        f"spacing varies by {dev:.3e} m about dx = {dx:.6e} m: resample onto a uniform grid"
+    )
 
 
 def profile(x, r, *, lateral=None) -> tuple[np.ndarray, np.ndarray, float]:

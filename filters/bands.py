@@ -852,13 +852,17 @@ def band_levels(x: ArrayLike, r: ArrayLike, **keywords) -> tuple[np.ndarray, np.
 
 def _sub_grid(x: np.ndarray, dx: float, positions) -> tuple[int, int, int]:
     """Start index, step and count of ``positions`` as a uniform sub-grid of ``x``."""
+    eps = v.float_eps(positions)
     p = v.finite_array("positions", positions)
     if p.size < 4:
         raise ValueError(f"positions needs at least 4 values for a band analysis, got {p.size}")
     idx_f = (p - x[0]) / dx
     idx = np.rint(idx_f).astype(np.int64)
-    if np.any(np.abs(idx_f - idx) > 1e-6) or idx[0] < 0 or idx[-1] >= x.size:
-        i = int(np.flatnonzero((np.abs(idx_f - idx) > 1e-6) | (idx < 0) | (idx >= x.size))[0])
+    # float32 positions carry their rounding, eps |p| (v.uniform_grid)
+    tol = max(1e-6, min(2.0 * eps * float(np.max(np.abs(p))) / dx, v.NARROW_FLOAT_MAX_ROUNDING))
+    off = np.abs(idx_f - idx) > tol
+    if np.any(off) or idx[0] < 0 or idx[-1] >= x.size:
+        i = int(np.flatnonzero(off | (idx < 0) | (idx >= x.size))[0])
         raise ValueError(
             f"positions must be samples of x; positions[{i}] = {float(p[i])!r} m is not "
             f"(x from {x[0]:.6g} to {x[-1]:.6g} m, dx = {dx:.6g} m)"
@@ -984,7 +988,7 @@ def filter_effect(
             raise ValueError(
                 f"q and positions must have the same length, got {q.size} and {p.size}"
             )
-        i0, m, nq = _sub_grid(x, dx, p)
+        i0, m, nq = _sub_grid(x, dx, positions)
         if method == "periodic":
             if i0 + m * nq > x.size:
                 raise ValueError(
