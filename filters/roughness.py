@@ -510,8 +510,11 @@ def _read_rows(
         if guess is None:
             fields = [f for f in fields if f]
         dec = decimal
-        if dec is None:
-            dec = "," if guess in (";", "\t", None) and any("," in f for f in fields) else "."
+        if dec is None:  # a row of integers only ("0;0") leaves the mark undetermined
+            if guess in (";", "\t", None) and any("," in f for f in fields):
+                dec = ","
+            elif guess == "," or any("." in f for f in fields):
+                dec = "."
         numeric = all(_NUMBER.match(f) or _NONFINITE.match(f) for f in fields if f) and any(fields)
         if dec == "." and any("," in f for f in fields):
             numeric = False
@@ -524,7 +527,9 @@ def _read_rows(
             header_line = line  # the last non-numeric line before the data names the columns
             continue
         if not rows:
-            delim, decimal = guess, dec
+            delim = guess
+        if decimal is None:
+            decimal = dec
         bad = next((f for f in fields if _NONFINITE.match(f)), None)
         if bad is not None:
             raise ValueError(
@@ -537,7 +542,7 @@ def _read_rows(
     header = None
     if header_line is not None:
         header = [f for f in _split(header_line, delim) if f]
-    return header, rows, delim, decimal
+    return header, rows, delim, decimal or "."
 
 
 def _column(path, rows: list[list[str]], j: int, decimal: str) -> np.ndarray:
@@ -665,7 +670,8 @@ def read_profile(
     the data (any line that is not a row of numbers; the last one names the
     columns), then one row per sample. The delimiter is detected from the first
     data row (``;``, tab, ``,`` or whitespace) unless given; with ``;``, tab or
-    whitespace delimiters a decimal comma is detected (``1,25``) unless
+    whitespace delimiters a decimal comma is detected (``1,25``) from the first data
+    row that holds a decimal mark (rows of integers such as ``0;0`` hold none) unless
     ``decimal`` is given.
 
     Units are declared, never guessed: the values are converted to metres and

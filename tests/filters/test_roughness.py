@@ -233,6 +233,26 @@ def test_reader_round_trip_mm_um(tmp_path, delim, decimal_comma):
     assert_allclose(rr, r, rtol=0, atol=0.6e-12)  # printed to 1e-6 um
 
 
+@pytest.mark.parametrize("delim", [";", "\t", " "])
+def test_reader_decimal_comma_after_a_row_of_integers(tmp_path, delim):
+    """A decimal-comma file whose first data row holds only integers (a trolley run that
+    starts at distance 0 with roughness 0, ``0;0``) shall read with the decimal comma of
+    the rows that follow, by both readers, to the printed precision."""
+    x, r = _profile()
+    r = r - r[0]  # roughness zeroed at the start, as exported
+    rows = ["distance;roughness".replace(";", delim), "0" + delim + "0"]
+    for a, b in zip(x[1:] * 1e3, r[1:] * 1e6, strict=True):
+        rows.append(f"{a:.3f}{delim}{b:.6f}".replace(".", ","))
+    path = tmp_path / "p.csv"
+    path.write_text("\n".join(rows) + "\n", encoding="utf-8")
+    xr, rr = roughness.read_profile(path, distance_unit="mm", displacement_unit="um")
+    assert_allclose(xr, x, rtol=0, atol=1e-12, err_msg="distance")
+    assert_allclose(rr, r, rtol=0, atol=0.6e-12, err_msg="roughness")  # printed to 1e-6 um
+    xl, rl, _ = roughness.read_profile_lines(path, distance_unit="mm", displacement_unit="um")
+    assert_allclose(xl, x, rtol=0, atol=1e-12, err_msg="lines: distance")
+    assert_allclose(rl[:, 0], r, rtol=0, atol=0.6e-12, err_msg="lines: roughness")
+
+
 def test_reader_columns_by_index_and_name(tmp_path):
     """Columns shall be selectable by index or header name; units m and nm convert."""
     x, r = _profile()
