@@ -509,6 +509,8 @@ def _read_rows(
         fields = _split(line, guess)
         if guess is None:
             fields = [f for f in fields if f]
+        while len(fields) > 1 and not fields[-1]:  # a trailing delimiter ("0;1,5;")
+            fields.pop()
         dec = decimal
         if dec is None:  # a row of integers only ("0;0") leaves the mark undetermined
             if guess in (";", "\t", None) and any("," in f for f in fields):

@@ -253,6 +253,26 @@ def test_reader_decimal_comma_after_a_row_of_integers(tmp_path, delim):
     assert_allclose(rl[:, 0], r, rtol=0, atol=0.6e-12, err_msg="lines: roughness")
 
 
+@pytest.mark.parametrize("delim", [";", ","])  # a trailing tab is stripped as whitespace
+def test_readers_accept_a_trailing_delimiter(tmp_path, delim):
+    """Rows ending in their delimiter (``0;1;2;``, as some loggers export) shall read as
+    rows without it: read_profile_lines shall give one line per roughness column with
+    the header's positions, and agree with read_profile."""
+    x, r = _profile()
+    rows = [delim.join(["x_mm", "y=-5mm", "y=5mm"]) + delim]
+    for a, b in zip(x * 1e3, r * 1e6, strict=True):
+        rows.append(delim.join([f"{a:.3f}", f"{b:.6f}", f"{2 * b:.6f}"]) + delim)
+    path = tmp_path / "lines.csv"
+    path.write_text("\n".join(rows) + "\n", encoding="utf-8")
+    xl, rl, lat = roughness.read_profile_lines(path, distance_unit="mm", displacement_unit="um")
+    assert rl.shape == (x.size, 2)
+    assert_allclose(lat, [-5e-3, 5e-3], rtol=1e-12, atol=0, err_msg="header positions")
+    assert_allclose(rl, np.column_stack([r, 2 * r]), rtol=0, atol=1.1e-12, err_msg="lines")
+    xp, rp = roughness.read_profile(path, distance_unit="mm", displacement_unit="um")
+    assert_allclose(xp, xl, rtol=0, atol=0, err_msg="distance differs between the readers")
+    assert_allclose(rp, rl[:, 0], rtol=0, atol=0, err_msg="roughness differs between readers")
+
+
 def test_reader_columns_by_index_and_name(tmp_path):
     """Columns shall be selectable by index or header name; units m and nm convert."""
     x, r = _profile()
