@@ -249,7 +249,28 @@ def names(
     ('window', 'mattress', 'remington', 'elastic_line')
     >>> names(time_domain=True)
     ('window', 'mattress', 'elastic_line')
+
+    A tag outside its values raises (it would select nothing):
+
+    >>> names(lines="two")
+    Traceback (most recent call last):
+    ...
+    ValueError: lines must be one of ['one', 'several'] or None, got 'two'
     """
+    for tag, value in (
+        ("fast", fast),
+        ("reference", reference),
+        ("linear", linear),
+        ("time_domain", time_domain),
+    ):
+        if value is not None and not isinstance(value, bool):
+            raise TypeError(f"{tag} must be True, False or None, got {value!r}")
+    if lines is not None and lines not in ("one", "several"):
+        raise ValueError(f"lines must be one of ['one', 'several'] or None, got {lines!r}")
+    if max_cost is not None:
+        from . import _validate as v
+
+        v.positive("max_cost", max_cost)
     sel = [
         m
         for m in MODELS.values()

@@ -1054,6 +1054,24 @@ API_CASES = [
         "unknown model 'nope'",
     ),
     (
+        "registry-names-tag-typo",
+        lambda: models.names(lines="two"),
+        ValueError,
+        "lines must be one of ['one', 'several']",
+    ),
+    (
+        "registry-names-flag-text",
+        lambda: models.names(fast="yes"),
+        TypeError,
+        "fast must be True, False or None",
+    ),
+    (
+        "registry-names-max-cost-negative",
+        lambda: models.names(max_cost=-1.0),
+        ValueError,
+        "max_cost must be > 0",
+    ),
+    (
         "registry-unknown-option",
         lambda: models.options("mattress", {"windw": 2.0}),
         ValueError,
