@@ -292,15 +292,20 @@ def nominal_centres(centres: ArrayLike) -> np.ndarray:
     return np.array(_NOMINAL)[step] * 10.0 ** decade.astype(float)
 
 
-def _exact_band_numbers(c: np.ndarray) -> np.ndarray:
-    """Band numbers n of ``c``, raising if a value is not an exact centre 10^(n/10)."""
-    n = _band_index(c)
-    exact = np.isclose(c, 10.0 ** (n / 10.0), rtol=_CENTRE_RTOL, atol=0.0)
+def _exact_band_numbers(c: np.ndarray, *, scale: float = 1.0, unit: str = "") -> np.ndarray:
+    """Band numbers n of ``c * scale``, raising if a value is not an exact centre
+    10^(n/10) (relative tolerance :data:`_CENTRE_RTOL`); the message quotes ``c`` in
+    ``unit``."""
+    cs = c * scale
+    n = _band_index(cs)
+    exact = np.isclose(cs, 10.0 ** (n / 10.0), rtol=_CENTRE_RTOL, atol=0.0)
     if not np.all(exact):
         i = int(np.flatnonzero(~exact)[0])
+        nearest = float(10.0 ** (n[i] / 10.0) / scale)
         raise ValueError(
-            f"centres[{i}] = {float(c[i])!r} is not an exact base-10 centre 10^(n/10); "
-            "use band_centres(lo, hi)"
+            f"centres[{i}] = {float(c[i])!r}{unit} is not an exact base-10 centre 10^(n/10) "
+            f"(relative tolerance {_CENTRE_RTOL:g}; the nearest is {nearest!r}{unit}); use "
+            "band_centres(lo, hi)"
         )
     return n
 
@@ -347,7 +352,8 @@ def nominal_wavelength_labels(centres: ArrayLike) -> list[str]:
     -------
     list of str
         The label of each centre in mm, as in :func:`wavelength_band_list`
-        (e.g. 0.0316228 m -> ``"31.5"``, 0.0125893 m -> ``"12.5"``).
+        (e.g. 10^(-1.5) m = 31.62 mm -> ``"31.5"``, 10^(-1.9) m = 12.59 mm -> ``"12.5"``;
+        a centre rounded to 6 digits, such as 0.0316228, is not exact enough).
 
     Raises
     ------
@@ -358,12 +364,14 @@ def nominal_wavelength_labels(centres: ArrayLike) -> list[str]:
     --------
     >>> nominal_wavelength_labels(band_centres(0.01, 0.04))
     ['10', '12.5', '16', '20', '25', '31.5', '40']
+    >>> nominal_wavelength_labels([10**-1.5, 10**-1.9])
+    ['31.5', '12.5']
     """
     c = v.finite_array("centres", np.atleast_1d(np.asarray(centres, dtype=float)))
     if np.any(c <= 0):
         i = int(np.flatnonzero(c <= 0)[0])
         raise ValueError(f"centres must be > 0 [m]; centres[{i}] = {float(c[i])!r}")
-    n = _exact_band_numbers(c * 1e3)
+    n = _exact_band_numbers(c, scale=1e3, unit=" m")
     outside = (n > _TABLE_N[0]) | (n < _TABLE_N[1])
     if np.any(outside):
         i = int(np.flatnonzero(outside)[0])

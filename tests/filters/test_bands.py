@@ -115,6 +115,14 @@ def test_nominal_wavelength_labels_of_computed_centres():
         bands.nominal_wavelength_labels([0.0])
 
 
+def test_nominal_wavelength_label_refusal_quotes_the_centre_in_metres():
+    """A centre [m] that is not exact shall be refused quoting the value given, in metres,
+    and the nearest exact centre (it quoted 1000 times the value, unitless)."""
+    with pytest.raises(ValueError, match=r"centres\[0\] = 0\.0125893 m is not an exact") as e:
+        bands.nominal_wavelength_labels([0.0125893])
+    assert "nearest is 0.012589254117941" in str(e.value)
+
+
 # --- band levels: periodic method (exact on records holding whole periods) ---------------
 
 
