@@ -20,7 +20,7 @@ import numpy as np
 
 from . import _validate as v
 from . import bands
-from .models import get_model
+from .models import get_model, info
 from .roughness import amplitude_for_curvature_ratio, cosine
 from .scene import Scene
 
@@ -384,7 +384,8 @@ def run_profile(
     models : sequence of str
         Keys of :data:`filters.models.MODELS`.
     axis : {"wavelength", "frequency", "f_nd"}
-        Band variable (frequency needs ``speed`` [m/s]).
+        Band variable (frequency needs ``speed`` [m/s] > 0; ``speed`` is ignored with the
+        other axes).
     questions : sequence of {"load", "approach"}
         Which questions to answer; the blocked force (``"approach"``) is meaningful only
         when r is measured from the undisturbed rail level (not, e.g., for a dipped joint
@@ -400,12 +401,33 @@ def run_profile(
     Returns
     -------
     list of ProfileRun
+
+    Raises
+    ------
+    TypeError, ValueError
+        A bad argument (``models`` or ``questions`` given as one str, an unknown model,
+        axis or question, a missing ``speed`` for the frequency axis, a bad profile),
+        before any model runs.
     """
+    # Every argument is checked before the first model runs (a slow model first in
+    # ``models`` would otherwise run to completion before a bad axis or name is refused).
+    scene = v.scene(scene)
+    for name, value, example in (("models", models, "['window']"), ("questions", questions, "")):
+        if isinstance(value, str):
+            raise TypeError(
+                f"{name} must be a sequence of names{', e.g. ' + example if example else ''}, "
+                f"got the str {value!r}"
+            )
     questions = tuple(questions)
     if not questions or any(qn not in ("load", "approach") for qn in questions):
         raise ValueError(
             f"questions must be a non-empty subset of ('load', 'approach'), got {questions!r}"
         )
+    models = tuple(models)
+    if not models:
+        raise ValueError("models must name at least one model")
+    for name in models:
+        info(name)
     x, r, dx = v.profile(x, r, lateral=lateral)
     a = scene.semi_length
     xc = profile_positions(scene, x, margin=margin)
@@ -413,11 +435,11 @@ def run_profile(
     keep = slice(i0, i0 + xc.size)
     speed_b = speed if axis == "frequency" else None
     semi_b = a if axis == "f_nd" else None
+    resolved = bands.resolved_centres(xc, axis=axis, speed=speed_b, semi_length=semi_b)
     centres = None
     if max_wavenumber is not None:
         max_wavenumber = v.positive("max_wavenumber", max_wavenumber)
-        centres = bands.resolved_centres(xc, axis=axis, speed=speed_b, semi_length=semi_b)
-        centres = _bands_below(centres, axis, speed_b, semi_b, max_wavenumber)
+        centres = _bands_below(resolved, axis, speed_b, semi_b, max_wavenumber)
         if centres.size == 0:
             raise ValueError(
                 f"no band is both resolved by the {xc[-1] - xc[0]:.4g} m of positions and "

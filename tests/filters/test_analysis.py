@@ -92,6 +92,37 @@ def test_bad_inputs():
         analysis.run_profile(S40, x, np.zeros(x.size), models=["window"], questions=("x",))
 
 
+@pytest.mark.parametrize(
+    ("keywords", "exc", "expect"),
+    [
+        ({"models": ["window"], "axis": "frequency"}, ValueError, "needs speed"),
+        ({"models": ["window"], "axis": "Frequency"}, ValueError, "axis must be one of"),
+        ({"models": ["window", "nope"]}, ValueError, "unknown model 'nope'"),
+        ({"models": "window"}, TypeError, "models must be a sequence of names"),
+        ({"models": ["window"], "questions": "load"}, TypeError, "questions must be a"),
+    ],
+)
+def test_run_profile_refuses_bad_arguments_before_any_model_runs(
+    monkeypatch, keywords, exc, expect
+):
+    """run_profile shall refuse a bad axis, a missing speed, an unknown model name or a
+    str where a list of names is due before it runs any model (a slow model listed first
+    ran to completion before the refusal)."""
+    calls = []
+    real = analysis.get_model
+
+    def spy(name):
+        calls.append(name)
+        return real(name)
+
+    monkeypatch.setattr(analysis, "get_model", spy)
+    x = np.arange(4000) * 2.5e-4
+    r = roughness.cosine(x, amplitude=1e-6, wavelength=0.05)
+    with pytest.raises(exc, match=expect):
+        analysis.run_profile(S40, x, r, **keywords)
+    assert calls == [], f"models ran before the refusal: {calls}"
+
+
 def test_run_profile_max_wavenumber_keeps_the_bands_below_it():
     """run_profile(max_wavenumber=k) shall report the bands whose upper wavenumber edge is
     at most k, with the values of the full run, on the positions of profile_positions."""
