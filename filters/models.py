@@ -221,7 +221,13 @@ def info(name: str) -> ModelInfo:
     try:
         return MODELS[name]
     except KeyError:
-        raise ValueError(f"unknown model {name!r}; choose from {sorted(MODELS)}") from None
+        hint = (
+            ""
+            if "fem" in MODELS
+            else " (models outside this package register when their package is imported: "
+            "the finite elements, 'fem', with `import fem`)"
+        )
+        raise ValueError(f"unknown model {name!r}; choose from {sorted(MODELS)}{hint}") from None
 
 
 def get_model(name: str) -> ModuleType:
