@@ -115,6 +115,17 @@ class Scene:
             load=self.load,
             approach=self.approach,
         )
+        if not (h.load > 0 and h.approach > 0 and h.semi_length > 0 and h.semi_width > 0):
+            given = (
+                f"load = {self.load!r} N"
+                if self.load is not None
+                else f"approach = {self.approach!r} m"
+            )
+            raise ValueError(
+                f"{given} is too small for floating point: its Hertz solution underflows to "
+                f"load {h.load:.3g} N, approach {h.approach:.3g} m, a = {h.semi_length:.3g} m "
+                "(load in N, approach in m)"
+            )
         v.hertz_small(h, self.wheel_radius, self.rail_radius, by_load=self.load is not None)
         object.__setattr__(self, "_hertz", h)
         object.__setattr__(self, "load", h.load)

@@ -857,6 +857,12 @@ API_CASES = [
     ("scene-load-beyond-hertz", lambda: Scene(load=1e12), ValueError, "load = 1e+12 N"),
     ("scene-approach-beyond-hertz", lambda: Scene(approach=1.0), ValueError, "approach = 1 m"),
     ("scene-load-zero", lambda: Scene(load=0.0), ValueError, "load must be > 0"),
+    (
+        "scene-approach-underflows",
+        lambda: Scene(approach=1e-300),
+        ValueError,
+        "approach = 1e-300 m is too small",
+    ),
     ("scene-load-nan", lambda: Scene(load=np.nan), ValueError, "load must be finite"),
     ("scene-load-complex", lambda: Scene(load=5e4 + 1j), TypeError, "load must be a real number"),
     ("scene-load-text", lambda: Scene(load="50e3"), TypeError, "load must be a real number"),
