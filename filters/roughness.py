@@ -562,8 +562,9 @@ def _column(path, rows: list[list[str]], j: int, decimal: str) -> np.ndarray:
 
 def _parse_table(
     path, *, delimiter, decimal, comments: Sequence[str], columns
-) -> tuple[np.ndarray, np.ndarray, str]:
-    """Read two columns of numbers from a text table; return (distance, displacement, note)."""
+) -> tuple[np.ndarray, np.ndarray, str, list[str] | None, list[int]]:
+    """Read two columns of numbers from a text table; return (distance, displacement, note,
+    header names, one per column, or None, the two column indices)."""
     header, rows, delim, decimal = _read_rows(
         path, delimiter=delimiter, decimal=decimal, comments=comments
     )
@@ -589,7 +590,9 @@ def _parse_table(
         )
     d, z = _column(path, rows, idx[0], decimal), _column(path, rows, idx[1], decimal)
     note = f"delimiter {delim!r}, decimal {decimal!r}, columns {idx}"
-    return d, z, note
+    if header is not None and len(header) != len(rows[0]):
+        header = None  # names that do not map one to one onto the columns ("x [mm] z [um]")
+    return d, z, note, header, idx
 
 
 def _uniformise(
@@ -653,6 +656,42 @@ def _plausible(name: str, x: np.ndarray, r: np.ndarray, du: str, zu: str) -> Non
         )
 
 
+#: A unit written at the end of a column name: after "_", a space, "/", "(", "[" or "in",
+#: optionally closed by ")" or "]" (``distance_mm``, ``Weg [mm]``, ``roughness (um)``,
+#: ``z/µm``, ``Rauheit in µm``).
+_HEADER_UNIT = re.compile(r"(?:^|[\s_/(\[])(m|cm|mm|um|µm|μm|microns?|nm)\s*[)\]]?\s*$", re.I)
+
+
+def _header_unit(column_name: str) -> str | None:
+    """The length unit a column name ends with (a key of :data:`UNITS`), or None."""
+    m = _HEADER_UNIT.search(column_name.strip())
+    if m is None:
+        return None
+    unit = m.group(1)
+    unit = unit if unit in UNITS else unit.lower()
+    return "micron" if unit.startswith("micron") else unit
+
+
+def _check_header_units(name: str, header, checks) -> None:
+    """ValueError when a column's header name states a length unit other than the one
+    declared for it: ``checks`` holds (column index, option name, declared unit) triples;
+    ``header`` holds one name per column (None: nothing to check)."""
+    if header is None:
+        return
+    for j, option, declared in checks:
+        if not 0 <= j < len(header) and not -len(header) <= j < 0:
+            continue
+        if _LATERAL_NAME.match(header[j].strip()):
+            continue  # a lateral position ("y = -8 mm"), not the unit of the column
+        written = _header_unit(header[j])
+        if written is not None and UNITS[written] != UNITS[declared.strip()]:
+            raise ValueError(
+                f"{name}: {option}={declared!r}, but the header names column {j} "
+                f"{header[j]!r}, in {written!r}: declare the unit the file is written in "
+                f"({option}={written!r}), or correct the header"
+            )
+
+
 def read_profile(
     path: str | os.PathLike,
     *,
@@ -679,7 +718,10 @@ def read_profile(
     Units are declared, never guessed: the values are converted to metres and
     checked for plausibility (sample spacing within 1 um .. 0.1 m, rms roughness
     about the mean within 1 nm .. 5 mm); a value outside raises ValueError saying
-    what the declared unit implies and which unit would be plausible.
+    what the declared unit implies and which unit would be plausible. A header name
+    that ends with a length unit (``distance_mm``, ``Weg [mm]``, ``roughness (um)``,
+    ``z/µm``) must agree with the unit declared for its column (ValueError naming the
+    option otherwise: the plausibility ranges cannot tell um from mm roughness).
 
     The distance must be strictly increasing and uniform; deviations of up to 1 % of
     the mean spacing from the uniform grid through the first and last distances
@@ -756,8 +798,16 @@ def read_profile(
     if delimiter is not None and delimiter.isspace():
         delimiter = None  # any run of whitespace
     name = os.fspath(path) if isinstance(path, str | os.PathLike) else repr(path)
-    d, z, _ = _parse_table(
+    d, z, _, header, idx = _parse_table(
         path, delimiter=delimiter, decimal=decimal, comments=tuple(comments), columns=columns
+    )
+    _check_header_units(
+        name,
+        header,
+        (
+            (idx[0], "distance_unit", distance_unit),
+            (idx[1], "displacement_unit", displacement_unit),
+        ),
     )
     d = d * du
     z = z * zu
@@ -907,7 +957,8 @@ def read_profile_lines(
     """Read a file of several measured roughness lines: distance, then one column per line.
 
     The table is read as by :func:`read_profile` (comments, header, delimiter and decimal
-    mark detected, units declared and checked for every line): column 0 is the distance
+    mark detected, units declared and checked for every line, also against units the
+    header names, except in names that give lateral positions): column 0 is the distance
     and every further column the roughness of one lateral line (EN 15610 measures
     several lines across the running band). Every row must have the same number of
     columns.
@@ -974,6 +1025,12 @@ def read_profile_lines(
         path, delimiter=delimiter, decimal=decimal, comments=tuple(comments)
     )
     ncol = len(rows[0])
+    if header is not None and len(header) == ncol:
+        checks = [(0, "distance_unit", distance_unit)]
+        # roughness columns named by their lateral position (y=-8 mm) state no roughness unit
+        if _lateral_from_names(name, header[1:], lateral_unit) is None:
+            checks += [(j, "displacement_unit", displacement_unit) for j in range(1, ncol)]
+        _check_header_units(name, header, checks)
     bad = next((i for i, row in enumerate(rows) if len(row) != ncol), None)
     if bad is not None:
         raise ValueError(

@@ -273,6 +273,55 @@ def test_readers_accept_a_trailing_delimiter(tmp_path, delim):
     assert_allclose(rp, rl[:, 0], rtol=0, atol=0, err_msg="roughness differs between readers")
 
 
+@pytest.mark.parametrize(
+    ("head", "distance_unit", "displacement_unit", "expect"),
+    [
+        ("distance_mm;roughness_um", "mm", "mm", "displacement_unit='mm', but .* in 'um'"),
+        ("Weg [mm];Rauheit [µm]", "m", "um", "distance_unit='m', but .* in 'mm'"),
+        ("x (mm);z (nm)", "mm", "um", "displacement_unit='um', but .* in 'nm'"),
+    ],
+)
+def test_reader_refuses_a_unit_the_header_contradicts(
+    tmp_path, head, distance_unit, displacement_unit, expect
+):
+    """A declared unit that the column's header name contradicts shall be refused naming
+    the option and the header's unit (roughness in um declared as mm read 1000 times too
+    large: its rms, 0.7 mm, is within the plausible range)."""
+    x, r = _profile()
+    rows = [head] + [f"{a:.3f};{b:.6f}" for a, b in zip(x * 1e3, r * 1e6, strict=True)]
+    path = tmp_path / "p.csv"
+    path.write_text("\n".join(rows) + "\n", encoding="utf-8")
+    with pytest.raises(ValueError, match=expect):
+        roughness.read_profile(
+            path, distance_unit=distance_unit, displacement_unit=displacement_unit
+        )
+    with pytest.raises(ValueError, match=expect):
+        roughness.read_profile_lines(
+            path, distance_unit=distance_unit, displacement_unit=displacement_unit
+        )
+
+
+def test_reader_accepts_header_units_that_agree(tmp_path):
+    """Header units equal to the declared ones (also spelt differently: um and µm), names
+    without a unit, and lateral positions in the names (y = -8 mm) shall read as before."""
+    x, r = _profile()
+    for head, lines in (
+        ("distance_mm;roughness_µm", False),
+        ("x [MM];z [um]", False),
+        ("distance;roughness", False),
+        ("x_mm;y = -8 mm;y = 8 mm", True),
+    ):
+        rows = [head] + [
+            f"{a:.3f};{b:.6f}" + (f";{b:.6f}" if lines else "")
+            for a, b in zip(x * 1e3, r * 1e6, strict=True)
+        ]
+        path = tmp_path / "p.csv"
+        path.write_text("\n".join(rows) + "\n", encoding="utf-8")
+        read = roughness.read_profile_lines if lines else roughness.read_profile
+        out = read(path, distance_unit="mm", displacement_unit="um")
+        assert_allclose(out[1].reshape(x.size, -1)[:, 0], r, rtol=0, atol=0.6e-12, err_msg=head)
+
+
 def test_reader_columns_by_index_and_name(tmp_path):
     """Columns shall be selectable by index or header name; units m and nm convert."""
     x, r = _profile()
