@@ -540,7 +540,14 @@ def _read_rows(
             )
         rows.append(fields)
     if not rows:
-        raise ValueError(f"{os.fspath(path)}: no rows of numbers found")
+        seen = (
+            f": every line was read as a header line, the last {header_line!r} (comments "
+            f"start their line with one of {list(comments)}; an end-of-line comment is not "
+            "allowed)"
+            if header_line is not None
+            else ""
+        )
+        raise ValueError(f"{os.fspath(path)}: no rows of numbers found{seen}")
     header = None
     if header_line is not None:
         header = [f for f in _split(header_line, delim) if f]

@@ -322,6 +322,16 @@ def test_reader_accepts_header_units_that_agree(tmp_path):
         assert_allclose(out[1].reshape(x.size, -1)[:, 0], r, rtol=0, atol=0.6e-12, err_msg=head)
 
 
+def test_reader_without_numeric_rows_shows_what_it_read(tmp_path):
+    """A file whose every row carries an end-of-line comment ("0.25 1.5 # ok") reads no
+    row of numbers: the refusal shall quote a line it read and say comments start lines."""
+    path = tmp_path / "p.txt"
+    path.write_text("".join(f"{i * 0.25:.2f} {i % 3} # ok\n" for i in range(50)))
+    with pytest.raises(ValueError, match=r"no rows of numbers found: .*'12\.25 1 # ok'") as e:
+        roughness.read_profile(path, distance_unit="mm", displacement_unit="um")
+    assert "end-of-line comment is not allowed" in str(e.value)
+
+
 def test_reader_columns_by_index_and_name(tmp_path):
     """Columns shall be selectable by index or header name; units m and nm convert."""
     x, r = _profile()
