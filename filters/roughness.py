@@ -509,9 +509,14 @@ def _read_rows(
         fields = _split(line, guess)
         if guess is None:
             fields = [f for f in fields if f]
+        while len(fields) > 1 and not fields[-1]:  # a trailing delimiter ("0;1,5;")
+            fields.pop()
         dec = decimal
-        if dec is None:
-            dec = "," if guess in (";", "\t", None) and any("," in f for f in fields) else "."
+        if dec is None:  # a row of integers only ("0;0") leaves the mark undetermined
+            if guess in (";", "\t", None) and any("," in f for f in fields):
+                dec = ","
+            elif guess == "," or any("." in f for f in fields):
+                dec = "."
         numeric = all(_NUMBER.match(f) or _NONFINITE.match(f) for f in fields if f) and any(fields)
         if dec == "." and any("," in f for f in fields):
             numeric = False
@@ -524,7 +529,9 @@ def _read_rows(
             header_line = line  # the last non-numeric line before the data names the columns
             continue
         if not rows:
-            delim, decimal = guess, dec
+            delim = guess
+        if decimal is None:
+            decimal = dec
         bad = next((f for f in fields if _NONFINITE.match(f)), None)
         if bad is not None:
             raise ValueError(
@@ -533,11 +540,18 @@ def _read_rows(
             )
         rows.append(fields)
     if not rows:
-        raise ValueError(f"{os.fspath(path)}: no rows of numbers found")
+        seen = (
+            f": every line was read as a header line, the last {header_line!r} (comments "
+            f"start their line with one of {list(comments)}; an end-of-line comment is not "
+            "allowed)"
+            if header_line is not None
+            else ""
+        )
+        raise ValueError(f"{os.fspath(path)}: no rows of numbers found{seen}")
     header = None
     if header_line is not None:
         header = [f for f in _split(header_line, delim) if f]
-    return header, rows, delim, decimal
+    return header, rows, delim, decimal or "."
 
 
 def _column(path, rows: list[list[str]], j: int, decimal: str) -> np.ndarray:
@@ -555,8 +569,9 @@ def _column(path, rows: list[list[str]], j: int, decimal: str) -> np.ndarray:
 
 def _parse_table(
     path, *, delimiter, decimal, comments: Sequence[str], columns
-) -> tuple[np.ndarray, np.ndarray, str]:
-    """Read two columns of numbers from a text table; return (distance, displacement, note)."""
+) -> tuple[np.ndarray, np.ndarray, str, list[str] | None, list[int]]:
+    """Read two columns of numbers from a text table; return (distance, displacement, note,
+    header names, one per column, or None, the two column indices)."""
     header, rows, delim, decimal = _read_rows(
         path, delimiter=delimiter, decimal=decimal, comments=comments
     )
@@ -582,7 +597,9 @@ def _parse_table(
         )
     d, z = _column(path, rows, idx[0], decimal), _column(path, rows, idx[1], decimal)
     note = f"delimiter {delim!r}, decimal {decimal!r}, columns {idx}"
-    return d, z, note
+    if header is not None and len(header) != len(rows[0]):
+        header = None  # names that do not map one to one onto the columns ("x [mm] z [um]")
+    return d, z, note, header, idx
 
 
 def _uniformise(
@@ -646,6 +663,42 @@ def _plausible(name: str, x: np.ndarray, r: np.ndarray, du: str, zu: str) -> Non
         )
 
 
+#: A unit written at the end of a column name: after "_", a space, "/", "(", "[" or "in",
+#: optionally closed by ")" or "]" (``distance_mm``, ``Weg [mm]``, ``roughness (um)``,
+#: ``z/µm``, ``Rauheit in µm``).
+_HEADER_UNIT = re.compile(r"(?:^|[\s_/(\[])(m|cm|mm|um|µm|μm|microns?|nm)\s*[)\]]?\s*$", re.I)
+
+
+def _header_unit(column_name: str) -> str | None:
+    """The length unit a column name ends with (a key of :data:`UNITS`), or None."""
+    m = _HEADER_UNIT.search(column_name.strip())
+    if m is None:
+        return None
+    unit = m.group(1)
+    unit = unit if unit in UNITS else unit.lower()
+    return "micron" if unit.startswith("micron") else unit
+
+
+def _check_header_units(name: str, header, checks) -> None:
+    """ValueError when a column's header name states a length unit other than the one
+    declared for it: ``checks`` holds (column index, option name, declared unit) triples;
+    ``header`` holds one name per column (None: nothing to check)."""
+    if header is None:
+        return
+    for j, option, declared in checks:
+        if not 0 <= j < len(header) and not -len(header) <= j < 0:
+            continue
+        if _LATERAL_NAME.match(header[j].strip()):
+            continue  # a lateral position ("y = -8 mm"), not the unit of the column
+        written = _header_unit(header[j])
+        if written is not None and UNITS[written] != UNITS[declared.strip()]:
+            raise ValueError(
+                f"{name}: {option}={declared!r}, but the header names column {j} "
+                f"{header[j]!r}, in {written!r}: declare the unit the file is written in "
+                f"({option}={written!r}), or correct the header"
+            )
+
+
 def read_profile(
     path: str | os.PathLike,
     *,
@@ -665,13 +718,17 @@ def read_profile(
     the data (any line that is not a row of numbers; the last one names the
     columns), then one row per sample. The delimiter is detected from the first
     data row (``;``, tab, ``,`` or whitespace) unless given; with ``;``, tab or
-    whitespace delimiters a decimal comma is detected (``1,25``) unless
+    whitespace delimiters a decimal comma is detected (``1,25``) from the first data
+    row that holds a decimal mark (rows of integers such as ``0;0`` hold none) unless
     ``decimal`` is given.
 
     Units are declared, never guessed: the values are converted to metres and
     checked for plausibility (sample spacing within 1 um .. 0.1 m, rms roughness
     about the mean within 1 nm .. 5 mm); a value outside raises ValueError saying
-    what the declared unit implies and which unit would be plausible.
+    what the declared unit implies and which unit would be plausible. A header name
+    that ends with a length unit (``distance_mm``, ``Weg [mm]``, ``roughness (um)``,
+    ``z/µm``) must agree with the unit declared for its column (ValueError naming the
+    option otherwise: the plausibility ranges cannot tell um from mm roughness).
 
     The distance must be strictly increasing and uniform; deviations of up to 1 % of
     the mean spacing from the uniform grid through the first and last distances
@@ -748,8 +805,16 @@ def read_profile(
     if delimiter is not None and delimiter.isspace():
         delimiter = None  # any run of whitespace
     name = os.fspath(path) if isinstance(path, str | os.PathLike) else repr(path)
-    d, z, _ = _parse_table(
+    d, z, _, header, idx = _parse_table(
         path, delimiter=delimiter, decimal=decimal, comments=tuple(comments), columns=columns
+    )
+    _check_header_units(
+        name,
+        header,
+        (
+            (idx[0], "distance_unit", distance_unit),
+            (idx[1], "displacement_unit", displacement_unit),
+        ),
     )
     d = d * du
     z = z * zu
@@ -899,7 +964,8 @@ def read_profile_lines(
     """Read a file of several measured roughness lines: distance, then one column per line.
 
     The table is read as by :func:`read_profile` (comments, header, delimiter and decimal
-    mark detected, units declared and checked for every line): column 0 is the distance
+    mark detected, units declared and checked for every line, also against units the
+    header names, except in names that give lateral positions): column 0 is the distance
     and every further column the roughness of one lateral line (EN 15610 measures
     several lines across the running band). Every row must have the same number of
     columns.
@@ -966,6 +1032,12 @@ def read_profile_lines(
         path, delimiter=delimiter, decimal=decimal, comments=tuple(comments)
     )
     ncol = len(rows[0])
+    if header is not None and len(header) == ncol:
+        checks = [(0, "distance_unit", distance_unit)]
+        # roughness columns named by their lateral position (y=-8 mm) state no roughness unit
+        if _lateral_from_names(name, header[1:], lateral_unit) is None:
+            checks += [(j, "displacement_unit", displacement_unit) for j in range(1, ncol)]
+        _check_header_units(name, header, checks)
     bad = next((i for i, row in enumerate(rows) if len(row) != ncol), None)
     if bad is not None:
         raise ValueError(

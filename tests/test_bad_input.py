@@ -857,6 +857,12 @@ API_CASES = [
     ("scene-load-beyond-hertz", lambda: Scene(load=1e12), ValueError, "load = 1e+12 N"),
     ("scene-approach-beyond-hertz", lambda: Scene(approach=1.0), ValueError, "approach = 1 m"),
     ("scene-load-zero", lambda: Scene(load=0.0), ValueError, "load must be > 0"),
+    (
+        "scene-approach-underflows",
+        lambda: Scene(approach=1e-300),
+        ValueError,
+        "approach = 1e-300 m is too small",
+    ),
     ("scene-load-nan", lambda: Scene(load=np.nan), ValueError, "load must be finite"),
     ("scene-load-complex", lambda: Scene(load=5e4 + 1j), TypeError, "load must be a real number"),
     ("scene-load-text", lambda: Scene(load="50e3"), TypeError, "load must be a real number"),
@@ -1052,6 +1058,24 @@ API_CASES = [
         lambda: models.get_model("nope"),
         ValueError,
         "unknown model 'nope'",
+    ),
+    (
+        "registry-names-tag-typo",
+        lambda: models.names(lines="two"),
+        ValueError,
+        "lines must be one of ['one', 'several']",
+    ),
+    (
+        "registry-names-flag-text",
+        lambda: models.names(fast="yes"),
+        TypeError,
+        "fast must be True, False or None",
+    ),
+    (
+        "registry-names-max-cost-negative",
+        lambda: models.names(max_cost=-1.0),
+        ValueError,
+        "max_cost must be > 0",
     ),
     (
         "registry-unknown-option",

@@ -233,6 +233,105 @@ def test_reader_round_trip_mm_um(tmp_path, delim, decimal_comma):
     assert_allclose(rr, r, rtol=0, atol=0.6e-12)  # printed to 1e-6 um
 
 
+@pytest.mark.parametrize("delim", [";", "\t", " "])
+def test_reader_decimal_comma_after_a_row_of_integers(tmp_path, delim):
+    """A decimal-comma file whose first data row holds only integers (a trolley run that
+    starts at distance 0 with roughness 0, ``0;0``) shall read with the decimal comma of
+    the rows that follow, by both readers, to the printed precision."""
+    x, r = _profile()
+    r = r - r[0]  # roughness zeroed at the start, as exported
+    rows = ["distance;roughness".replace(";", delim), "0" + delim + "0"]
+    for a, b in zip(x[1:] * 1e3, r[1:] * 1e6, strict=True):
+        rows.append(f"{a:.3f}{delim}{b:.6f}".replace(".", ","))
+    path = tmp_path / "p.csv"
+    path.write_text("\n".join(rows) + "\n", encoding="utf-8")
+    xr, rr = roughness.read_profile(path, distance_unit="mm", displacement_unit="um")
+    assert_allclose(xr, x, rtol=0, atol=1e-12, err_msg="distance")
+    assert_allclose(rr, r, rtol=0, atol=0.6e-12, err_msg="roughness")  # printed to 1e-6 um
+    xl, rl, _ = roughness.read_profile_lines(path, distance_unit="mm", displacement_unit="um")
+    assert_allclose(xl, x, rtol=0, atol=1e-12, err_msg="lines: distance")
+    assert_allclose(rl[:, 0], r, rtol=0, atol=0.6e-12, err_msg="lines: roughness")
+
+
+@pytest.mark.parametrize("delim", [";", ","])  # a trailing tab is stripped as whitespace
+def test_readers_accept_a_trailing_delimiter(tmp_path, delim):
+    """Rows ending in their delimiter (``0;1;2;``, as some loggers export) shall read as
+    rows without it: read_profile_lines shall give one line per roughness column with
+    the header's positions, and agree with read_profile."""
+    x, r = _profile()
+    rows = [delim.join(["x_mm", "y=-5mm", "y=5mm"]) + delim]
+    for a, b in zip(x * 1e3, r * 1e6, strict=True):
+        rows.append(delim.join([f"{a:.3f}", f"{b:.6f}", f"{2 * b:.6f}"]) + delim)
+    path = tmp_path / "lines.csv"
+    path.write_text("\n".join(rows) + "\n", encoding="utf-8")
+    xl, rl, lat = roughness.read_profile_lines(path, distance_unit="mm", displacement_unit="um")
+    assert rl.shape == (x.size, 2)
+    assert_allclose(lat, [-5e-3, 5e-3], rtol=1e-12, atol=0, err_msg="header positions")
+    assert_allclose(rl, np.column_stack([r, 2 * r]), rtol=0, atol=1.1e-12, err_msg="lines")
+    xp, rp = roughness.read_profile(path, distance_unit="mm", displacement_unit="um")
+    assert_allclose(xp, xl, rtol=0, atol=0, err_msg="distance differs between the readers")
+    assert_allclose(rp, rl[:, 0], rtol=0, atol=0, err_msg="roughness differs between readers")
+
+
+@pytest.mark.parametrize(
+    ("head", "distance_unit", "displacement_unit", "expect"),
+    [
+        ("distance_mm;roughness_um", "mm", "mm", "displacement_unit='mm', but .* in 'um'"),
+        ("Weg [mm];Rauheit [µm]", "m", "um", "distance_unit='m', but .* in 'mm'"),
+        ("x (mm);z (nm)", "mm", "um", "displacement_unit='um', but .* in 'nm'"),
+    ],
+)
+def test_reader_refuses_a_unit_the_header_contradicts(
+    tmp_path, head, distance_unit, displacement_unit, expect
+):
+    """A declared unit that the column's header name contradicts shall be refused naming
+    the option and the header's unit (roughness in um declared as mm read 1000 times too
+    large: its rms, 0.7 mm, is within the plausible range)."""
+    x, r = _profile()
+    rows = [head] + [f"{a:.3f};{b:.6f}" for a, b in zip(x * 1e3, r * 1e6, strict=True)]
+    path = tmp_path / "p.csv"
+    path.write_text("\n".join(rows) + "\n", encoding="utf-8")
+    with pytest.raises(ValueError, match=expect):
+        roughness.read_profile(
+            path, distance_unit=distance_unit, displacement_unit=displacement_unit
+        )
+    with pytest.raises(ValueError, match=expect):
+        roughness.read_profile_lines(
+            path, distance_unit=distance_unit, displacement_unit=displacement_unit
+        )
+
+
+def test_reader_accepts_header_units_that_agree(tmp_path):
+    """Header units equal to the declared ones (also spelt differently: um and µm), names
+    without a unit, and lateral positions in the names (y = -8 mm) shall read as before."""
+    x, r = _profile()
+    for head, lines in (
+        ("distance_mm;roughness_µm", False),
+        ("x [MM];z [um]", False),
+        ("distance;roughness", False),
+        ("x_mm;y = -8 mm;y = 8 mm", True),
+    ):
+        rows = [head] + [
+            f"{a:.3f};{b:.6f}" + (f";{b:.6f}" if lines else "")
+            for a, b in zip(x * 1e3, r * 1e6, strict=True)
+        ]
+        path = tmp_path / "p.csv"
+        path.write_text("\n".join(rows) + "\n", encoding="utf-8")
+        read = roughness.read_profile_lines if lines else roughness.read_profile
+        out = read(path, distance_unit="mm", displacement_unit="um")
+        assert_allclose(out[1].reshape(x.size, -1)[:, 0], r, rtol=0, atol=0.6e-12, err_msg=head)
+
+
+def test_reader_without_numeric_rows_shows_what_it_read(tmp_path):
+    """A file whose every row carries an end-of-line comment ("0.25 1.5 # ok") reads no
+    row of numbers: the refusal shall quote a line it read and say comments start lines."""
+    path = tmp_path / "p.txt"
+    path.write_text("".join(f"{i * 0.25:.2f} {i % 3} # ok\n" for i in range(50)))
+    with pytest.raises(ValueError, match=r"no rows of numbers found: .*'12\.25 1 # ok'") as e:
+        roughness.read_profile(path, distance_unit="mm", displacement_unit="um")
+    assert "end-of-line comment is not allowed" in str(e.value)
+
+
 def test_reader_columns_by_index_and_name(tmp_path):
     """Columns shall be selectable by index or header name; units m and nm convert."""
     x, r = _profile()
