@@ -15,6 +15,7 @@ stated factor.
 from __future__ import annotations
 
 import io
+import os
 import sys
 from pathlib import Path
 
@@ -69,7 +70,16 @@ def _screenshot(pl, path: Path) -> None:
     write_atomic(path, buf.getvalue())
 
 
+#: VTK's render window where no display is set (Linux): EGL directly. VTK would first try
+#: X and print "bad X server connection" on stderr before falling back to EGL.
+HEADLESS_WINDOW = "vtkEGLRenderWindow"
+
+
 def _pv():
+    if sys.platform.startswith("linux") and not (
+        os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")
+    ):
+        os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", HEADLESS_WINDOW)
     import pyvista
 
     pyvista.OFF_SCREEN = True

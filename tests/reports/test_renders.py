@@ -1,10 +1,17 @@
 """Renders (reports/renders.py): drawn from the stored fields, regression against stored
 images (the fields themselves: tests/validation/test_fields.py)."""
 
+import os
+import subprocess
+import sys
+from pathlib import Path
+
 import numpy as np
 import pytest
 
 from reports import renders
+
+ROOT = Path(__file__).resolve().parents[2]
 
 #: Largest mean absolute pixel difference [0-255 levels, RGB] a render may have from its
 #: stored baseline. Re-renders on one machine differ by ~0; two different scenes (the
@@ -30,6 +37,21 @@ def mean_abs_difference(a, b) -> float:
 def test_offscreen_rendering_works():
     """Off-screen pyvista rendering shall produce a non-blank image on this machine."""
     assert renders.offscreen_works()
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="the headless window is Linux's")
+def test_headless_rendering_is_quiet():
+    """Without a display, a render shall print nothing on stderr (VTK tried X first and
+    printed "bad X server connection" in the middle of the report's progress)."""
+    env = {k: val for k, val in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+    env.pop("VTK_DEFAULT_OPENGL_WINDOW", None)
+    code = "from reports import renders; print(renders.offscreen_works())"
+    res = subprocess.run(
+        [sys.executable, "-c", code], cwd=ROOT, env=env, capture_output=True, text=True,
+        timeout=300, check=True,
+    )  # fmt: skip
+    assert res.stdout.strip() == "True", res.stdout + res.stderr
+    assert "X server" not in res.stderr, res.stderr
 
 
 @pytest.mark.parametrize("name", sorted(renders.RENDERS))
