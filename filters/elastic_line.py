@@ -122,6 +122,7 @@ from __future__ import annotations
 
 import functools
 import math
+import time
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -143,6 +144,8 @@ __all__ = [
     "ElasticLineResult",
     "LineLoad",
     "parameters",
+    "prepare",
+    "setup_seconds",
     "resolution_for",
     "cost_per_position",
     "energy_coefficient",
@@ -410,9 +413,19 @@ class _Tables:
         self.tab = np.zeros((4, 4, 1))
         self.tabz = np.zeros((4, 1))
         self.selft = np.zeros(4)
+        self.seconds = 0.0  # spent building them, in this process
 
     def ensure(self, kmax: int, bmax: float) -> None:
         """Cover strip offsets up to ``kmax`` and widths up to ``bmax`` [strip lengths]."""
+        if kmax <= self.kmax and bmax <= self.bmax:
+            return
+        t0 = time.perf_counter()
+        try:
+            self._grow(kmax, bmax)
+        finally:
+            self.seconds += time.perf_counter() - t0
+
+    def _grow(self, kmax: int, bmax: float) -> None:
         if bmax > self.bmax:
             self.bmax = max(float(bmax), 2.0 * self.bmax, 8.0)
             # two spare grid intervals beyond bmax keep the far-end condition away
@@ -544,6 +557,63 @@ def _strips(scene: Scene, par: ElasticLineParameters, window: float) -> int:
     # widths up to 2.5 Hertz half-widths before the tables are rebuilt wider
     _TABLES.ensure(2 * half + 1, 2.5 * scene.semi_width / par.strip_length)
     return half
+
+
+def setup_seconds() -> float:
+    """Wall time this process has spent building the coefficient tables of Eq. (6) [s]
+    (:func:`prepare`; the :mod:`filters.models` ``setup_seconds`` hook).
+
+    Examples
+    --------
+    >>> setup_seconds() >= 0.0
+    True
+    """
+    return _TABLES.seconds
+
+
+def prepare(scene: Scene, **options) -> float:
+    """Build the coefficient tables of Eq. (6) the model can need on ``scene`` [s taken].
+
+    The tables (in strip lengths, one set per process) are otherwise grown on demand
+    during a solve: once per process, about 0.8 s for N = 8 and 3 s for N = 24 at the
+    default window of 3 a (measured here), a cost a timing of positions should not
+    include; then one position on a smooth rail loads the compiled kernels. The tables
+    are built for the largest N the options allow (``max_resolution``, or ``resolution``
+    when larger), the strips of ``window`` and widths up to 2.5 Hertz half-widths (a
+    later solve may still widen them where the contact spreads). Building them to that
+    extent first also makes the results independent of what the process solved before
+    (the B-spline coefficients of tables grown in other steps differ by rounding). The
+    :mod:`filters.models` ``prepare`` hook.
+
+    Parameters
+    ----------
+    scene : Scene
+        Wheel/rail scene (a, b).
+    **options
+        The model's keyword options (:class:`Options`).
+
+    Returns
+    -------
+    float
+        Wall time of the set-up [s] (about 0 when the tables already cover it).
+
+    Examples
+    --------
+    >>> s = Scene(load=50e3)
+    >>> _ = prepare(s)
+    >>> prepare(s) < 0.01  # built once
+    True
+    """
+    scene = v.scene(scene)
+    opts = Options(**options)
+    t0 = time.perf_counter()
+    par = parameters(scene, resolution=max(opts.resolution, opts.max_resolution))
+    _strips(scene, par, opts.window)
+    # one position on a smooth rail loads the compiled kernels (numba's cache)
+    a = scene.semi_length
+    x = np.arange(-20 * (opts.window + 1), 20 * (opts.window + 1) + 1) * (a / 20)
+    solve(scene, x, np.zeros(x.size), positions=[0.0], **options)
+    return time.perf_counter() - t0
 
 
 def _kernel_tables() -> tuple:

@@ -23,7 +23,13 @@ y = 0. ``positions=None`` means every sample of ``x`` far enough from the ends.
 Linear models also offer ``transfer(scene, wavelength, ...) -> |H|``. Models whose cost
 depends strongly on the profile offer ``cost_per_position(scene, x, r, *, lateral=None,
 **options) -> float``, the estimated wall time per position and question [s] on it
-(:func:`profile_cost`; the registry's ``cost`` otherwise). Models that can run
+(:func:`profile_cost`; the registry's ``cost`` otherwise). Models with a one-time set-up
+per process that a solve would otherwise do on the way (the elastic line's coefficient
+tables) offer ``prepare(scene, **options) -> float``, which does it and returns its
+seconds (:func:`prepare`), so that timings taken after it are the cost per position,
+and ``setup_seconds() -> float``, the seconds the process has spent on such set-up so far
+(also where a solve had to extend it; :func:`setup_seconds`).
+Models that can run
 in the time-domain interaction (:mod:`filters.interaction`; tag ``time_domain``) also offer
 ``time_domain_law(scene, x, r, *, half_window) -> filters._time_domain.TimeDomainLaw``, the
 compiled force law F(x_c, delta) evaluated at every time step.
@@ -88,6 +94,8 @@ __all__ = [
     "names",
     "cheapest_first",
     "profile_cost",
+    "prepare",
+    "setup_seconds",
     "options",
 ]
 
@@ -317,6 +325,40 @@ def profile_cost(name: str, scene, x, r, *, lateral=None, options=None) -> float
     if hook is None:
         return None
     return float(hook(scene, x, r, lateral=lateral, **dict(options or {})))
+
+
+def prepare(name: str, scene, options: Mapping[str, Any] | None = None) -> float:
+    """Run the one-time set-up of model ``name`` for ``scene`` and ``options`` (the
+    module's ``prepare`` hook, module docstring) and return its wall time [s]; 0.0 for a
+    model without one. The reference generation and the speed study call it before they
+    time positions.
+
+    Examples
+    --------
+    >>> from filters.scene import Scene
+    >>> prepare("window", Scene(load=50e3))
+    0.0
+    """
+    info(name)
+    hook = getattr(get_model(name), "prepare", None)
+    if hook is None:
+        return 0.0
+    return float(hook(scene, **dict(options or {})))
+
+
+def setup_seconds(name: str) -> float:
+    """One-time set-up time model ``name`` has spent in this process so far [s] (its
+    ``setup_seconds`` hook, module docstring); 0.0 for a model without one. A timing of
+    positions subtracts its change over the timed call.
+
+    Examples
+    --------
+    >>> setup_seconds("mattress")
+    0.0
+    """
+    info(name)
+    hook = getattr(get_model(name), "setup_seconds", None)
+    return 0.0 if hook is None else float(hook())
 
 
 def options(name: str, values: Mapping[str, Any] | None = None) -> Any:

@@ -61,7 +61,7 @@ from pathlib import Path
 import numpy as np
 
 from filters import analysis, bands, roughness
-from filters.models import get_model, info, names
+from filters.models import get_model, info, names, prepare, setup_seconds
 from filters.scene import Scene
 
 from . import store
@@ -746,7 +746,12 @@ def generate(
     model solving on a group of several ranks partitions its problem differently. The
     sidecar's statistics add ``parallel`` (ranks, ranks per point, points computed per
     group) and, for a model that offers ``statistics(**options)`` (its cost ledger), that
-    record (a list of one per group when there are several groups).
+    record (a list of one per group when there are several groups). A model with a
+    one-time set-up per process (:func:`filters.models.prepare`: the elastic line's
+    coefficient tables) does it before the first point, and the set-up a point still had
+    to extend (:func:`filters.models.setup_seconds`) is taken out of its wall time, so
+    the points' wall times are the cost per point; the sidecar records the set-up as
+    ``setup_time_s``.
 
     Parameters
     ----------
@@ -820,6 +825,9 @@ def generate(
                 file=sys.stderr,
             )
         cp = store.Checkpoint(stem, fp, partial, code=code, load=False)
+        # the model's one-time set-up (the elastic line's tables) kept out of the points'
+        # wall times: they are the cost per point (filters.models.prepare)
+        setup_s = prepare(model, c.scene, options) if computes and c.scene is not None else 0.0
         done, failure = 0, None
         with tqdm(
             total=len(todo),
@@ -839,9 +847,11 @@ def generate(
                     break
                 try:
                     if computes:
-                        t0 = time.perf_counter()
+                        t0, s0 = time.perf_counter(), setup_seconds(model)
                         row = c.compute(model, options, todo[i])
-                        row["wall_time_s"] = time.perf_counter() - t0
+                        grown = setup_seconds(model) - s0  # set-up a point had to extend
+                        setup_s += grown
+                        row["wall_time_s"] = time.perf_counter() - t0 - grown
                         if group.rank == 0:
                             cp.record(todo[i], row)
                 except Exception as exc:
@@ -869,6 +879,7 @@ def generate(
             own = mod.statistics(**run_options(model, stored_options))
         costs_by_rank = world.allgather(own)
         costs = [costs_by_rank[r] for r in leaders]
+        setup_s = max(world.allgather(setup_s))
 
         def write():
             cp.refresh()
@@ -887,6 +898,8 @@ def generate(
             }
             if hasattr(mod, "statistics"):
                 stats["model"] = costs[0] if n_groups == 1 else costs
+            if setup_s > 0.0:
+                stats["setup_time_s"] = float(setup_s)
             path = store.write(
                 stem,
                 _columns(c, keys, cp),

@@ -24,7 +24,11 @@ and the wall time per wheel position [s]. Settings come from each model's typed 
 The models whose registry cost per position is at most :data:`LIVE_COST_S` run live;
 the dearer ones (the finite elements) give their stored levels, each judged against the
 finest level stored above it (:func:`validation.compare.level_reference`: its own
-convergence), with the wall time per position the generation recorded. The chart
+convergence), with the wall time per position the generation recorded. A model's
+one-time set-up per process (:func:`filters.models.prepare`: the elastic line's
+coefficient tables) is done before its timing and any extension of it during a timed
+call is taken out (:func:`filters.models.setup_seconds`), as in the reference
+generation. The chart
 (:func:`reports.figures.plot_speed_accuracy`, one panel per case) shows where each fast
 model stops being good enough: its error stops falling with resolution at the model's
 own error, above or below the tolerances :data:`TOLERANCES`.
@@ -46,7 +50,7 @@ import numpy as np
 
 from filters import analysis, roughness
 from filters.errors import ContactFilterError
-from filters.models import get_model, info, names
+from filters.models import get_model, info, names, prepare, setup_seconds
 
 from . import cases, compare, store
 
@@ -169,6 +173,7 @@ def _cosine(case: str, model: str, n: int, options: dict, ref) -> dict:
     c = cases.CASES[case]
     s, cr = c.scene, float(c.parameters["curvature_ratio"])
     mod = get_model(model)
+    prepare(model, s, options)
     f = ref.points
     crest, trough, amp = np.empty_like(f), np.empty_like(f), np.empty_like(f)
     t = 0.0
@@ -184,10 +189,10 @@ def _cosine(case: str, model: str, n: int, options: dict, ref) -> dict:
             samples_per_contact=n,
             samples_per_wavelength=max(8, n // 5),
         )
-        t0 = time.perf_counter()
+        t0, s0 = time.perf_counter(), setup_seconds(model)
         q = mod.equivalent_roughness(s, x, r, positions=[0.0, lam / 2], **options)
         if i > 0:
-            t += time.perf_counter() - t0
+            t += time.perf_counter() - t0 - (setup_seconds(model) - s0)
             crest[i - 1], trough[i - 1], amp[i - 1] = q[0], q[1], a
     cols = {"f_nd": f, "q_crest_m": crest, "q_trough_m": trough, "H": (crest - trough) / (2 * amp)}
     cols["amplitude_m"] = amp
@@ -228,10 +233,11 @@ def _profile(case: str, model: str, n: int, options: dict, ref) -> dict:
         x, depth=c.parameters["depth_m"], half_length=c.parameters["half_length_m"]
     )
     mod = get_model(model)
+    prepare(model, s, options)
     mod.equivalent_roughness(s, x, r, positions=ref.points[:1], **options)  # warm caches
-    t0 = time.perf_counter()
+    t0, s0 = time.perf_counter(), setup_seconds(model)
     q = np.asarray(mod.equivalent_roughness(s, x, r, positions=ref.points, **options))
-    t = time.perf_counter() - t0
+    t = time.perf_counter() - t0 - (setup_seconds(model) - s0)
     cols = {"x_c_m": ref.points, "r_m": ref.columns["r_m"], "q_m": q}
     _, lm = compare._profile_levels(case, cols)
     err = lm - ref.levels if lm.size == ref.levels.size else np.empty(0)
@@ -249,14 +255,15 @@ def _amplitude(case: str, model: str, n: int, options: dict, ref) -> dict:
     c = cases.CASES[case]
     s, lam = c.scene, float(c.parameters["wavelength_m"])
     mod = get_model(model)
+    prepare(model, s, options)
     err = []
     t = 0.0
     for i, amp in enumerate(np.concatenate([ref.points[:1], ref.points])):
         x, r = analysis.cosine_profile(s, wavelength=lam, amplitude=amp, samples_per_contact=n)
-        t0 = time.perf_counter()
+        t0, s0 = time.perf_counter(), setup_seconds(model)
         f = mod.blocked_force(s, x, r, positions=[0.0, lam / 2], **options)
         if i > 0:
-            t += time.perf_counter() - t0
+            t += time.perf_counter() - t0 - (setup_seconds(model) - s0)
             j = i - 1
             err += [f[0] / ref.columns["F_crest_N"][j] - 1, f[1] / ref.columns["F_trough_N"][j] - 1]
     return {

@@ -292,3 +292,28 @@ def test_ranks_per_point_not_dividing_the_ranks_is_refused(tmp_path):
         in (out.stderr)
     )
     assert not (tmp_path / "mpi" / f"{STEM}.csv").exists()
+
+
+@pytest.mark.parametrize("case", ["fig5_load_amplitude", "fig6_cr0p3"])
+def test_stored_elastic_line_file_regenerates_bit_identically(tmp_path, case):
+    """Generated alone in a fresh process, a stored elastic-line file shall come out with
+    the same numbers to the last bit (only the wall times differ): its coefficient tables
+    are built to their full extent before the first point (filters.models.prepare), so
+    what the process solved before cannot change their rounding. The points' wall times
+    exclude the table set-up (the fig6_cr0p3 file's first point grew them by 1.8 s)."""
+    code = (
+        "from pathlib import Path; from validation import cases; "
+        f"cases.generate({case!r}, 'elastic_line', 'default', directory=Path({str(tmp_path)!r}),"
+        " progress=False)"
+    )
+    subprocess.run([sys.executable, "-c", code], cwd=ROOT, check=True, timeout=600)
+    stem = f"{case}__elastic_line__default"
+    new, meta = store.read(stem, directory=tmp_path)
+    old, _ = store.read(stem)
+    assert sorted(new) == sorted(old)
+    for name in old:
+        if name != "wall_time_s":
+            assert_array_equal(new[name], old[name], err_msg=name)
+    wall = new["wall_time_s"]
+    assert wall.max() < 10 * np.median(wall), wall  # no point carries the tables' set-up
+    assert meta["statistics"]["setup_time_s"] > 0
