@@ -781,7 +781,7 @@ def _cold_start(e, w, kap, delta, load_mode, load, geo):
             w[q] *= c
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def sweep(r, dx, centres, J, load_mode, load, delta0, geo, tab, tabz, selft, grid, tol, max_iter):
     """Solve every wheel-centre position (``centres`` [m] from the first roughness sample).
 

@@ -122,7 +122,9 @@ from __future__ import annotations
 
 import functools
 import math
+import os
 import time
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -138,6 +140,7 @@ from .scene import Scene
 __all__ = [
     "DEFAULT_RESOLUTION",
     "DEFAULT_WINDOW",
+    "SWEEP_CHUNK",
     "MAX_WINDOW",
     "Options",
     "ElasticLineParameters",
@@ -166,6 +169,11 @@ DEFAULT_MAX_RESOLUTION = 24.0
 DEFAULT_WINDOW = 3.0
 #: Largest half-length the automatic widening may reach [Hertz semi-lengths].
 MAX_WINDOW = 20.0
+#: Positions per run of a sweep: a longer sweep is cut into runs of this many positions,
+#: each warm-started along itself from the Hertz state at its first position, solved on
+#: ``workers`` threads (:class:`Options`); the stored results solve at most 2500
+#: positions per call (a Fig. 2 realisation), in one run.
+SWEEP_CHUNK = 4096
 #: Strips per shortest significant wavelength (:func:`resolution_for`).
 POINTS_PER_WAVELENGTH = 8
 #: Relative amplitude below which a profile component counts as absent.
@@ -205,6 +213,10 @@ class Options:
         1e-4 (1e-8: 0.4 pm at 40 um).
     max_iter : int
         Newton iterations allowed per position, >= 1.
+    workers : int or None
+        Threads that solve the runs of :data:`SWEEP_CHUNK` positions a long sweep is cut
+        into, >= 1; None: the cores available to the process. The runs are the same
+        whatever the number of threads, so the results do not depend on it.
 
     Examples
     --------
@@ -221,11 +233,14 @@ class Options:
     window: float = DEFAULT_WINDOW
     tol: float = 1e-8
     max_iter: int = 60
+    workers: int | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(
             self, "resolution", v.in_range("resolution", self.resolution, 4.0, 128.0, closed=True)
         )
+        if self.workers is not None:
+            object.__setattr__(self, "workers", v.integer("workers", self.workers, 1))
         object.__setattr__(
             self,
             "max_resolution",
@@ -770,6 +785,37 @@ def _span_resolution(scene, x, r, pos, opts: Options) -> float:
     )
 
 
+def _threads(workers: int | None) -> int:
+    if workers is not None:
+        return workers
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not on Linux
+        return os.cpu_count() or 1
+
+
+def _sweep(r, dx, centres, half, load_mode, scene, geo, opts: Options):
+    """The compiled sweep over ``centres``, cut into runs of :data:`SWEEP_CHUNK` positions
+    (each warm-started along itself, the first from the Hertz state) solved on
+    ``opts.workers`` threads (the kernel releases the GIL); outputs concatenated."""
+    runs = [centres[i : i + SWEEP_CHUNK] for i in range(0, centres.size, SWEEP_CHUNK)]
+    tables = _kernel_tables()
+
+    def one(c):
+        return _k.sweep(
+            r, dx, c, half, load_mode, scene.load, scene.approach, geo, *tables, opts.tol,
+            opts.max_iter,
+        )  # fmt: skip
+
+    threads = min(_threads(opts.workers), len(runs))
+    if threads <= 1:
+        parts = [one(c) for c in runs]
+    else:
+        with ThreadPoolExecutor(max_workers=threads) as pool:
+            parts = list(pool.map(one, runs))
+    return tuple(np.concatenate([p[k] for p in parts]) for k in range(6))
+
+
 def _run(scene, x, r, dx, pos, mode, opts: Options) -> ElasticLineResult:
     """Sweep the positions, widening the strips where the contact may reach their ends."""
     par = parameters(scene, resolution=_span_resolution(scene, x, r, pos, opts))
@@ -788,19 +834,7 @@ def _run(scene, x, r, dx, pos, mode, opts: Options) -> ElasticLineResult:
     h = par.strip_length
     while todo.size:
         half = _strips(scene, par, factor)
-        d, f, it, fl, fi, la = _k.sweep(
-            r,
-            dx,
-            pos[todo] - x[0],
-            half,
-            load_mode,
-            scene.load,
-            scene.approach,
-            geo,
-            *_kernel_tables(),
-            opts.tol,
-            opts.max_iter,
-        )
+        d, f, it, fl, fi, la = _sweep(r, dx, pos[todo] - x[0], half, load_mode, scene, geo, opts)
         if np.any(fl & _k.FLAG_TABLE):
             rebuilds += 1
             if rebuilds > 4:
@@ -869,7 +903,7 @@ def _run(scene, x, r, dx, pos, mode, opts: Options) -> ElasticLineResult:
     )
 
 
-def _check_call(scene, mode, resolution, max_resolution, window, tol, max_iter):
+def _check_call(scene, mode, resolution, max_resolution, window, tol, max_iter, workers=None):
     """The checks of :func:`solve` and :func:`line_load`: ``(scene, Options)``."""
     scene = v.scene(scene)
     v.choice("mode", mode, ("load", "approach"))
@@ -879,6 +913,7 @@ def _check_call(scene, mode, resolution, max_resolution, window, tol, max_iter):
         window=window,
         tol=tol,
         max_iter=max_iter,
+        workers=workers,
     )
     return scene, opts
 
@@ -896,6 +931,7 @@ def solve(
     window: float = DEFAULT_WINDOW,
     tol: float = 1e-8,
     max_iter: int = 60,
+    workers: int | None = None,
 ) -> ElasticLineResult:
     """Solve the elastic line model (Eqs 4-6) at every wheel-centre position.
 
@@ -919,8 +955,8 @@ def solve(
         Lateral positions [m] of the columns of a 2-D ``r``.
     mode : {"load", "approach"}, default "load"
         Constant load P0 or imposed approach delta0.
-    resolution, max_resolution, window, tol, max_iter
-        As :class:`Options` (defaults 8.0, 24.0, 3.0, 1e-8, 60).
+    resolution, max_resolution, window, tol, max_iter, workers
+        As :class:`Options` (defaults 8.0, 24.0, 3.0, 1e-8, 60, None).
 
     Returns
     -------
@@ -955,7 +991,9 @@ def solve(
     >>> round(float(res.contact_end[0] / s.semi_length), 3)
     1.0
     """
-    scene, opts = _check_call(scene, mode, resolution, max_resolution, window, tol, max_iter)
+    scene, opts = _check_call(
+        scene, mode, resolution, max_resolution, window, tol, max_iter, workers
+    )
     x, r, dx, pos = _lines.prepare(
         scene,
         x,
@@ -980,6 +1018,7 @@ def equivalent_roughness(
     window: float = DEFAULT_WINDOW,
     tol: float = 1e-8,
     max_iter: int = 60,
+    workers: int | None = None,
 ) -> np.ndarray:
     """Equivalent roughness at constant load, q(x_c) = delta0 - delta(x_c) [m].
 
@@ -991,7 +1030,7 @@ def equivalent_roughness(
         Wheel/rail scene.
     x, r, positions, lateral
         As :func:`solve`.
-    resolution, max_resolution, window, tol, max_iter
+    resolution, max_resolution, window, tol, max_iter, workers
         As :class:`Options`.
 
     Returns
@@ -1027,6 +1066,7 @@ def equivalent_roughness(
         window=window,
         tol=tol,
         max_iter=max_iter,
+        workers=workers,
     ).q
 
 
@@ -1038,7 +1078,7 @@ def blocked_force(scene: Scene, x, r, **keywords) -> np.ndarray:
 
     Parameters
     ----------
-    scene, x, r, positions, lateral, resolution, max_resolution, window, tol, max_iter
+    scene, x, r, positions, lateral, resolution, max_resolution, window, tol, max_iter, workers
         As :func:`equivalent_roughness` (the same call).
 
     Returns

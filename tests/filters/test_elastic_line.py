@@ -273,6 +273,28 @@ def test_shift_invariance():
     np.testing.assert_allclose(q1, q0, rtol=0, atol=1e-15)
 
 
+def test_long_sweep_runs_on_threads_with_the_same_result(monkeypatch):
+    """A sweep cut into runs (SWEEP_CHUNK, here 7 positions) shall give the same numbers
+    to the last bit on 1 and on 3 threads, and agree with the uncut sweep within the
+    solver tolerance (a run's first position starts from the Hertz state: 1e-8 delta0
+    on the approach, here 1e-12 m allowed). workers must be an integer >= 1."""
+    s = Scene(load=50e3)
+    x = np.arange(6000) * s.semi_length / 40
+    r = bench_roughness(x)
+    pos = x[2000:2600:12]
+    whole = elastic_line.equivalent_roughness(s, x, r, positions=pos)
+    monkeypatch.setattr(elastic_line, "SWEEP_CHUNK", 7)
+    one = elastic_line.equivalent_roughness(s, x, r, positions=pos, workers=1)
+    three = elastic_line.equivalent_roughness(s, x, r, positions=pos, workers=3)
+    np.testing.assert_array_equal(three, one)
+    np.testing.assert_allclose(one, whole, rtol=0, atol=1e-12)
+    f1 = elastic_line.blocked_force(s, x, r, positions=pos, workers=1)
+    np.testing.assert_array_equal(elastic_line.blocked_force(s, x, r, positions=pos), f1)
+    for bad in (0, 1.5, "2"):
+        with pytest.raises((TypeError, ValueError), match="workers"):
+            elastic_line.equivalent_roughness(s, x, r, positions=pos, workers=bad)
+
+
 def bench_roughness(x: np.ndarray) -> np.ndarray:
     """Seeded rough profile (a few cosines from 2a to 60a, rms about 4 um)."""
     rng = np.random.default_rng(11)
