@@ -236,8 +236,8 @@ def _option_mismatches(directory: Path, declared: Iterable[Entry]) -> list[str]:
         if not path.exists():
             continue
         try:
-            stored = json.loads(path.read_text()).get("parameters", {}).get("options")
-        except (json.JSONDecodeError, AttributeError):
+            stored = json.loads(path.read_bytes().decode()).get("parameters", {}).get("options")
+        except (ValueError, AttributeError):  # not JSON, not UTF-8, not an object
             continue  # reported by validation.store.check
         wanted = cases.declared_options(e.case, e.model, e.level)
         if store._canonical(stored) != store._canonical(wanted):

@@ -504,7 +504,17 @@ def _meta(stem: str, directory: Path, hint: str | None, verify: bool = True) -> 
     js = Path(directory) / f"{stem}.json"
     if not js.exists():
         raise _missing(stem, directory, hint)
-    meta = json.loads(js.read_text())
+    try:
+        meta = json.loads(js.read_bytes().decode("utf-8"))
+    except UnicodeDecodeError:
+        raise ReferenceDataError(f"{js} is not a JSON sidecar (not UTF-8 text)") from None
+    if not isinstance(meta, dict):
+        kind = {list: "an array", str: "a string", bool: "a boolean"}.get(type(meta), "a number")
+        raise ReferenceDataError(
+            f"{js} is not a JSON sidecar ("
+            + ("null" if meta is None else kind)
+            + ", not an object)"
+        )
     if verify:
         _verify_meta(meta, js)
     return meta
@@ -566,8 +576,7 @@ def status(stem: str, *, directory: Path = REFERENCE_DIR, parameters: Mapping | 
     if not js.exists():
         return "missing"
     try:
-        meta = json.loads(js.read_text())
-        _verify_meta(meta, js)
+        meta = _meta(stem, directory, None)
     except (json.JSONDecodeError, ReferenceDataError):
         return "stale"
     path = directory / meta.get("file", f"{stem}.csv")

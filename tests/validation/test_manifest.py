@@ -98,6 +98,25 @@ def test_a_tampered_sidecar_in_a_subfolder_is_reported(refcopy):
     assert len(problems) == 1 and problems[0].startswith("fig2_random/summary: "), problems
 
 
+@pytest.mark.parametrize(
+    ("content", "why"),
+    [(b"\x00\x01\xff\xfe", "not UTF-8 text"), (b"[]\n", "an array, not an object")],
+)
+def test_a_sidecar_that_is_not_a_json_object_is_reported(refcopy, content, why):
+    """A sidecar overwritten with binary bytes or with JSON that is not an object shall be
+    one problem naming the file (the check goes on), not an exception that stops it."""
+    stem = "dipped_100kN__boussinesq__coarse"
+    (refcopy / f"{stem}.json").write_bytes(content)
+    (refcopy / "fields" / "cosine_peak__fe.json").write_bytes(content)
+    result = manifest.check(refcopy)
+    assert result.problems == (
+        f"{stem}: {refcopy / stem}.json is not a JSON sidecar ({why})",
+        f"fields/cosine_peak__fe: {refcopy}/fields/cosine_peak__fe.json is not a JSON "
+        f"sidecar ({why})",
+    ), result.problems
+    assert store.status(stem, directory=refcopy) == "stale"
+
+
 def test_a_file_made_at_other_options_is_reported(refcopy):
     """A declared file whose sidecar records other options than its level declares (a
     file of another level or coverage, or a declaration changed without regenerating)
