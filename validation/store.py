@@ -51,6 +51,7 @@ from filters._io import write_atomic
 
 __all__ = [
     "REFERENCE_DIR",
+    "generate_command",
     "SCHEMA_VERSION",
     "provenance",
     "source_hash",
@@ -471,15 +472,30 @@ def _json_default(o):
     raise TypeError(f"not JSON serialisable: {type(o).__name__}")
 
 
+def generate_command(stem: str, directory: Path = REFERENCE_DIR) -> str:
+    """The command that regenerates the stored file ``stem`` (``<case>__<model>__<level>``
+    or a case name) into ``directory``: ``--directory`` is named unless it is the default
+    folder, so that the command does not write into the repository's reference data.
+
+    >>> generate_command("fig6_cr1__fem__fine")
+    'contact-filters reference generate --case fig6_cr1 --model fem --level fine'
+    >>> generate_command("fig6_cr1__fem__fine", Path("/tmp/ref")).endswith(" --directory /tmp/ref")
+    True
+    """
+    parts = stem.split("__")
+    args = (
+        f"--case {parts[0]} --model {parts[1]} --level {parts[2]}"
+        if len(parts) == 3
+        else f"--case {stem}"
+    )
+    if Path(directory).resolve() != REFERENCE_DIR.resolve():
+        args += f" --directory {directory}"
+    return f"contact-filters reference generate {args}"
+
+
 def _missing(case: str, directory: Path, hint: str | None) -> ReferenceDataError:
     if hint is None:
-        parts = case.split("__")
-        args = (
-            f"--case {parts[0]} --model {parts[1]} --level {parts[2]}"
-            if len(parts) == 3
-            else f"--case {case}"
-        )
-        hint = f"contact-filters reference generate {args}"
+        hint = generate_command(case, directory)
     return ReferenceDataError(
         f"reference case {case!r} is missing in {directory}: regenerate it with '{hint}'"
     )

@@ -55,7 +55,8 @@ def test_missing_case_names_the_command(tmp_path):
     # a case__model__level file stem maps onto the generator's three options
     with pytest.raises(
         store.ReferenceDataError,
-        match="reference generate --case fig5_load_amplitude --model fem --level coarse'",
+        match="reference generate --case fig5_load_amplitude --model fem --level coarse "
+        f"--directory {tmp_path}'",  # into the folder read, not the repository's
     ):
         store.read("fig5_load_amplitude__fem__coarse", directory=tmp_path)
 
