@@ -566,6 +566,30 @@ CLI_CASES = [
         2,
     ),
     ("reference-no-action", ["reference"], "generate or check", 2),
+    (
+        "reference-generate-unknown-level",
+        [
+            "reference",
+            "generate",
+            "--case",
+            "hertz_smooth",
+            "--model",
+            "window",
+            "--level",
+            "fine",
+            "--directory",
+            "out",
+        ],
+        "--level 'fine': unknown level of the model(s) window; choose from ['default']",
+        2,
+    ),
+    (
+        "reference-check-flag-with-generate",
+        ["reference", "--check", "generate", "--case", "hertz_smooth", "--model", "window"]
+        + ["--directory", "out"],
+        "--check checks the stored files; it is not allowed with generate",
+        2,
+    ),
     # report
     (
         "report-out-not-html",

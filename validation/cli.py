@@ -78,6 +78,8 @@ def register(subparsers) -> None:
 def _cmd_reference(args: argparse.Namespace, *, parser: argparse.ArgumentParser) -> int:
     from validation import cases, manifest, store
 
+    if args.check and args.action == "generate":
+        parser.error("--check checks the stored files; it is not allowed with generate")
     if args.action is None:
         if not args.check:
             parser.error("reference needs an action: generate or check (or --check)")
@@ -100,6 +102,13 @@ def _cmd_reference(args: argparse.Namespace, *, parser: argparse.ArgumentParser)
     for m in args.model or ():
         if m not in MODELS:
             raise OptionError(f"--model {m!r}: unknown model; choose from {sorted(MODELS)}")
+    levels = sorted({lv for m in args.model or cases.LEVELS for lv in cases.LEVELS.get(m, ())})
+    for lv in args.level or ():
+        if lv not in levels:
+            raise OptionError(
+                f"--level {lv!r}: unknown level of the model(s) "
+                f"{', '.join(args.model or sorted(cases.LEVELS))}; choose from {levels}"
+            )
     manifest.generate(
         args.case,
         args.model,
