@@ -469,6 +469,12 @@ CLI_CASES = [
         "--sample-rate: must be in [10000, 1e+08]",
         2,
     ),
+    (
+        "interaction-sample-rate-unstable",
+        [*_I, "--sample-rate", "10000", *_OUT],
+        "--sample-rate must be >= 1.286e+04 Hz for this wheel at P0 = 25000 N",
+        2,
+    ),
     ("interaction-speed-negative", [*_I, "--speed", "-3", *_OUT], "--speed: must be > 0", 2),
     ("interaction-load-zero", [*_I, "--load", "0", *_OUT], "--load: must be > 0", 2),
     ("interaction-load-beyond-hertz", [*_I, "--load", "1e12", *_OUT], "--load", 2),

@@ -76,7 +76,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "--sample-rate",
         type=in_range(SAMPLE_RATE_RANGE[0], SAMPLE_RATE_RANGE[1], "Hz"),
         default=40e3,
-        help=f"1/dt [Hz] in [{SAMPLE_RATE_RANGE[0]:g}, {SAMPLE_RATE_RANGE[1]:g}] (default 40k)",
+        help=f"1/dt [Hz] in [{SAMPLE_RATE_RANGE[0]:g}, {SAMPLE_RATE_RANGE[1]:g}] (default 40k); "
+        "a rate where the time stepping is unstable is refused (below about 13 kHz at 25 "
+        "to 50 kN: the wheel's contact-mass resonance)",
     )
     p.add_argument("--seed", type=integer(0), default=1, help="seed >= 0 of random roughness cases")
     p.add_argument("--out", type=Path, required=True, help="output folder")

@@ -58,6 +58,7 @@ __all__ = [
     "InteractionResult",
     "BandSpectra",
     "simulate",
+    "min_sample_rate",
     "band_spectra",
     "linear_force",
     "default_rail_model",
@@ -321,7 +322,8 @@ class InteractionOptions:
     duration : float or None, default None
         Simulated time [s], > 0; None runs until the window reaches the profile end.
     sample_rate : float, default 40e3
-        1 / dt [Hz], in [10 kHz, 100 MHz] (10 kHz resolves 5 kHz with RK4).
+        1 / dt [Hz], in [10 kHz, 100 MHz]; :func:`simulate` also refuses a rate below
+        :func:`min_sample_rate` (about 13 kHz at 25 to 50 kN), where RK4 is unstable.
     window : float, default 4
         Half-length of the roughness kept on either side of the wheel, a'/a, in
         [1.5, 20] (mattress springs; also the margin at the profile ends for every law,
@@ -395,6 +397,24 @@ def _initial_approach(law, xc, delta0, load):
     return 0.5 * (lo + hi)
 
 
+def min_sample_rate(scene: Scene, wheel: WheelParameters | None = None) -> float:
+    """The smallest sample rate [Hz] at which RK4 is stable for the stiffest mode.
+
+    The stiffest mode is the contact mass m_c between the wheel's modal spring k_w and the
+    linearised contact spring K = 3 P0 / (2 delta0) (README, Definitions) with the rail
+    held (its compliance only lowers the frequency): omega = sqrt((k_w + K) / m_c). RK4
+    is stable on an undamped mode while omega dt <= 2 sqrt(2), so the rate must be at
+    least omega / (2 sqrt(2)). A force well above P0 stiffens the contact further; a run
+    that diverges still raises ConvergenceError (:func:`simulate`).
+
+    >>> round(min_sample_rate(Scene(load=25e3)))  # k_w = 3e9 N/m, m_c = 3 kg
+    12865
+    """
+    wheel = wheel or WheelParameters()
+    omega = math.sqrt((wheel.modal_stiffness + scene.stiffness) / wheel.contact_mass)
+    return omega / (2 * math.sqrt(2))
+
+
 def simulate(
     scene: Scene,
     x,
@@ -450,6 +470,8 @@ def simulate(
         If the contact reaches the end of the law's window (increase ``window``).
     ResolutionError
         If the roughness grid is too coarse for the mattress.
+    ValueError
+        If ``options.sample_rate`` is below :func:`min_sample_rate` (among others).
     ConvergenceError
         If the explicit stepping diverges (time step too long for the stiffest mode), or
         the contact law found no solution at a force evaluation (its flag bit 2).
@@ -495,6 +517,14 @@ def simulate(
         raise ValueError(
             f"duration must be <= {t_max:.6g} s (the profile, less the window at each end, "
             f"lasts that long at {speed:g} m/s), got {duration!r}"
+        )
+    rate_min = min_sample_rate(scene, wheel)
+    if sample_rate < rate_min:
+        raise ValueError(
+            f"sample_rate must be >= {rate_min:.4g} Hz for this wheel at P0 = {load:g} N "
+            f"(RK4 is unstable beyond omega dt = 2 sqrt(2) for the contact-mass resonance "
+            f"sqrt((k_w + K)/m_c)/(2 pi) = {rate_min * 2 * math.sqrt(2) / (2 * math.pi):.4g} "
+            f"Hz), got {sample_rate:g} Hz"
         )
     dt = 1.0 / sample_rate
     n_steps = int(math.floor(duration / dt + 1e-9))

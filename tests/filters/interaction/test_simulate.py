@@ -374,21 +374,35 @@ def test_cli_profile_file(tmp_path):
     assert data.shape[0] == 2001 and data[:, 2].std() > 100.0  # [N]: the roughness acts
 
 
-def test_too_long_time_step_raises_convergence_error():
-    """A time step beyond RK4's stability limit for the contact resonance (10 kHz against
-    a ~6 kHz stiffest mode) shall raise ConvergenceError, never return a wrong number."""
-    from filters.errors import ConvergenceError
+@pytest.mark.parametrize("contact", ["hertz", "mattress"])
+def test_too_long_time_step_is_refused_before_the_run(contact):
+    """A time step beyond RK4's stability limit for the stiffest mode shall be refused
+    before the run with a ValueError naming sample_rate and the smallest stable rate,
+    never return a wrong number nor blame the window (the mattress hit its window edge
+    when the stepping diverged). The limit sqrt((k_w + K)/m_c)/(2 sqrt 2) = 12.86 kHz at
+    25 kN is computed here from the wheel's defaults; before the check, 11 kHz diverged
+    (ConvergenceError, or the mattress's edge) and 12 kHz ran on the dipped-joint and
+    corrugated cases, so the refusal is at most 7 % conservative; 12.9 kHz shall run."""
+    from filters.interaction.simulate import min_sample_rate
 
+    k = 1.5 * LOAD / Scene(load=LOAD).approach
+    expected = np.sqrt((3e9 + k) / 3.0) / (2 * np.sqrt(2))
+    assert min_sample_rate(Scene(load=LOAD)) == pytest.approx(expected, rel=1e-12)
+    assert 12e3 < expected < 13e3
     x = np.arange(6000) * 2e-4
     r = 1e-6 * np.cos(2 * np.pi * x / 0.03)
-    with pytest.raises(ConvergenceError, match="sample_rate"):
-        simulate(
-            Scene(load=LOAD),
-            x,
-            r,
-            speed=20.0,
-            options=InteractionOptions(contact="hertz", prefilter=None, sample_rate=10e3),
-        )
+    for fs in (10e3, 12.8e3):
+        with pytest.raises(ValueError, match=r"sample_rate must be >= 1.286e\+04 Hz"):
+            simulate(
+                Scene(load=LOAD),
+                x,
+                r,
+                speed=20.0,
+                options=InteractionOptions(contact=contact, prefilter=None, sample_rate=fs),
+            )
+    opts = InteractionOptions(contact=contact, prefilter=None, sample_rate=12.9e3, duration=0.05)
+    res = simulate(Scene(load=LOAD), x, r, speed=20.0, options=opts)
+    assert np.all(np.isfinite(res.contact_force))
 
 
 def test_window_prefilter_matches_window_in_the_loop_at_small_amplitude():
