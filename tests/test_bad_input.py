@@ -509,6 +509,12 @@ CLI_CASES = [
         "--contact: invalid choice",
         2,
     ),
+    (
+        "interaction-prefilter-without-hertz",
+        [*_I, "--contact", "mattress", "--prefilter", "window", *_OUT],
+        "--prefilter applies to --contact hertz only (--contact mattress filters in the loop)",
+        2,
+    ),
     ("interaction-negative-seed", [*_I, "--seed", "-1", *_OUT], "--seed", 2),
     ("interaction-no-out", _I, "--out", 2),
     # demo

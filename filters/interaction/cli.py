@@ -68,8 +68,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--prefilter",
         choices=[*sorted(prefilters()), "none"],
-        default="mattress",
-        help="quasi-static filter applied to the roughness of a hertz run",
+        help="quasi-static filter applied to the roughness of a --contact hertz run "
+        "(default mattress: the seed's run (a)); the other contacts filter in the loop",
     )
     p.add_argument("--duration", type=positive("s"), help="simulated time [s] > 0")
     p.add_argument(
@@ -127,9 +127,15 @@ def run(args: argparse.Namespace, *, plot: Callable | None = None) -> int:
                 )
             except ValueError as exc:
                 raise read_error("--profile", path, exc) from None
+        if args.prefilter is not None and args.contact != "hertz":
+            raise OptionError(
+                f"--prefilter applies to --contact hertz only (--contact {args.contact} "
+                "filters in the loop), got --prefilter " + args.prefilter
+            )
+        prefilter = args.prefilter or "mattress"
         options = InteractionOptions(
             contact=args.contact,
-            prefilter=None if args.prefilter == "none" else args.prefilter,
+            prefilter=None if prefilter == "none" else prefilter,
             duration=args.duration,
             sample_rate=args.sample_rate,
         )
