@@ -20,7 +20,9 @@ anything else (a bug)                           one line "internal error ... rer
 ``--debug`` (a global option of ``contact-filters``, also accepted after any command)
 lets every exception through with its traceback. API messages name the API's parameters;
 the snake_case ones that are options of the command are rewritten as the option
-(``sample_rate`` -> ``--sample-rate``, "pass resample=True" -> "pass --resample").
+(``sample_rate`` -> ``--sample-rate``, "pass resample=True" -> "pass --resample"), and so
+is a one-word option that begins the message ("duration must be ..." -> "--duration must
+be ...").
 
 Typed options (:func:`real`, :func:`positive`, :func:`in_range`, :func:`integer`,
 :func:`real_list`, :func:`quantity`, :func:`quantity_list`, :func:`speed`) refuse a bad
@@ -128,6 +130,8 @@ def _as_options(message: str, args: argparse.Namespace) -> str:
         message = message.replace(f"pass {dest}=True", f"pass {opt}")
         if "_" in dest:
             message = re.sub(rf"(?<![-\w]){re.escape(dest)}\b", opt, message)
+        elif re.match(rf"{re.escape(dest)} ", message):  # "duration must be <= ..."
+            message = opt + message[len(dest) :]
     return message
 
 
@@ -140,7 +144,7 @@ def run_guarded(handler: Callable[[argparse.Namespace], int], args: argparse.Nam
     try:
         return handler(args)
     except ConvergenceError as exc:
-        print(f"{prog}: error: {_one_line(exc)}", file=sys.stderr)
+        print(f"{prog}: error: {_one_line(_as_options(str(exc), args))}", file=sys.stderr)
         return 1
     except (ValueError, ContactFilterError) as exc:
         print(f"{prog}: error: {_one_line(_as_options(str(exc), args))}", file=sys.stderr)

@@ -515,6 +515,18 @@ CLI_CASES = [
         "--prefilter applies to --contact hertz only (--contact mattress filters in the loop)",
         2,
     ),
+    (
+        "interaction-duration-longer-than-the-case",
+        [*_I[:-2], "--duration", "1000", *_OUT],
+        "--duration must be <= ",
+        2,
+    ),
+    (
+        "interaction-duration-shorter-than-a-step",
+        [*_I[:-2], "--duration", "1e-6", *_OUT],
+        "--duration 1e-06 s is shorter than one time step 2.5e-05 s",
+        2,
+    ),
     ("interaction-negative-seed", [*_I, "--seed", "-1", *_OUT], "--seed", 2),
     ("interaction-no-out", _I, "--out", 2),
     # demo
