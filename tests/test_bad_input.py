@@ -1192,6 +1192,23 @@ def test_internal_error_is_one_line_and_debug_shows_the_traceback(workdir, capsy
     assert not (workdir / "out").exists()
 
 
+def test_non_convergence_names_the_options_of_the_command(capsys):
+    """A solver that does not converge shall exit 1 with one line in which the command's
+    parameters are written as its options (as for a bad value)."""
+    import argparse
+
+    from filters._cli import run_guarded
+    from filters.errors import ConvergenceError
+
+    def diverge(args):
+        raise ConvergenceError("diverged: increase sample_rate", reason="non-finite state")
+
+    args = argparse.Namespace(command="interaction", sample_rate=1e4)
+    assert run_guarded(diverge, args) == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "increase --sample-rate" in err[0], err
+
+
 def test_report_with_a_failed_section_exits_non_zero(workdir, capsys, monkeypatch):
     """``report`` shall list the sections that could not be drawn on stderr and exit 1
     (the page is still written, showing them as failed)."""
