@@ -621,11 +621,18 @@ def _profile_from_args(
                 wheel_radius=scene.wheel_radius,
             )
             _check_roughness(scene, r, "--curvature-ratio with --wavelength")
+            amplitude = roughness.amplitude_for_curvature_ratio(
+                wavelength=lam,
+                curvature_ratio=args.curvature_ratio,
+                wheel_radius=scene.wheel_radius,
+            )
+            ratio = f", curvature ratio {args.curvature_ratio:g}"
         else:
             amplitude = args.amplitude if args.amplitude is not None else 10e-6
             _check_roughness(scene, [amplitude], "--amplitude")
             r = roughness.cosine(x, wavelength=lam, amplitude=amplitude)
-        return x, r, f"cosine lambda={lam:.6g} m", None
+            ratio = ""
+        return x, r, f"cosine lambda={lam:.6g} m, amplitude A={amplitude:.6g} m{ratio}", None
     if args.shape == "dipped":
         _check_roughness(scene, [args.depth], "--depth")
         dx = args.dx or 2 * a / 160

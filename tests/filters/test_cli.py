@@ -88,6 +88,29 @@ def test_filter_measured_file_round_trip(tmp_path, capsys):
     assert "filter_effect.csv, filter_effect.png" in capsys.readouterr().err
 
 
+@pytest.mark.parametrize(
+    ("options", "amplitude"),
+    [
+        ([], 10e-6),  # the help's default
+        (["--amplitude", "25um"], 25e-6),
+        # A = lambda^2 / (4 pi^2 R CR) (README, Definitions): 0.02^2 / (4 pi^2 0.46 10)
+        (["--curvature-ratio", "10"], 0.02**2 / (4 * math.pi**2 * 0.46 * 10)),
+    ],
+)
+def test_generated_cosine_header_states_its_amplitude(tmp_path, options, amplitude):
+    """The files of ``filter --shape cosine`` shall state the cosine's amplitude, not only
+    its wavelength, so that they can be read back without the command line."""
+    argv = ["filter", "--shape", "cosine", "--wavelength", "20mm", *options]
+    assert run([*argv, "--models", "window", "--out", str(tmp_path)]) == 0
+    for name in ("profile_results.csv", "filter_effect.csv"):
+        head = (tmp_path / name).read_text().splitlines()[0]
+        assert head.startswith("# cosine lambda=0.02 m, amplitude A="), head
+        stated = float(head.split("amplitude A=")[1].split(" m")[0])
+        assert stated == pytest.approx(amplitude, rel=1e-5), head
+    r = column(tmp_path / "profile_results.csv", "r_m")
+    assert np.max(np.abs(r)) == pytest.approx(amplitude, rel=1e-3)
+
+
 def test_filter_without_plot_writes_tables_only(tmp_path, capsys):
     """Without a plot callback the filter command shall write its two tables, no PNG."""
     argv = ["filter", "--shape", "cosine", "--models", "window", "--out", str(tmp_path)]
