@@ -429,7 +429,9 @@ def register(
         "or both (default both; load only for --shape dipped, whose plateau r = h is not "
         "the undisturbed rail level the blocked force needs)",
     )
-    f.add_argument("--out", type=Path, default=Path("out/filter"), help="output folder")
+    f.add_argument(
+        "--out", type=Path, default=Path("out/filter"), help="output folder (default out/filter)"
+    )
     add_scene_arguments(f)
     f.set_defaults(
         _run=guarded(functools.partial(_cmd_filter, plot=plot_filter_effect, select=select_model))
@@ -1245,7 +1247,9 @@ def _add_table(sub, plot, select) -> None:
         help="period of each realisation, with its unit or in m (default: long enough for "
         "every band, 8.7 m; shorter is cheaper and leaves the long bands empty)",
     )
-    p.add_argument("--out", type=Path, default=Path("out/table"), help="output folder")
+    p.add_argument(
+        "--out", type=Path, default=Path("out/table"), help="output folder (default out/table)"
+    )
     p.set_defaults(_run=guarded(functools.partial(_cmd_table, plot=plot, select=select)))
 
 

@@ -160,7 +160,9 @@ def register(subparsers) -> None:
         description="Reproduce the seed's Figs 2, 5, 6 and 8 with the fast "
         "models and write CSV tables and PNG plots to --out.",
     )
-    d.add_argument("--out", type=Path, default=Path("out/demo"), help="output folder")
+    d.add_argument(
+        "--out", type=Path, default=Path("out/demo"), help="output folder (default out/demo)"
+    )
     d.add_argument(
         "--models",
         type=model_list,

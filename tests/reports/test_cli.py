@@ -1,5 +1,6 @@
 """The application's command line (reports/cli.py): every layer's commands, with figures."""
 
+import re
 import tomllib
 from pathlib import Path
 
@@ -22,6 +23,22 @@ def test_help_lists_every_layers_commands(capsys):
     out = capsys.readouterr().out
     for command in ("filter", "measured", "table", "interaction", "reference", "demo", "report"):
         assert f"    {command}" in out, command
+
+
+def test_every_out_help_states_the_folder_used_by_default():
+    """The help of every command's --out shall name the default the command really uses
+    (filter, table and demo wrote into out/<command> without saying so)."""
+    import argparse
+
+    parser = cli.build_app_parser()
+    (sub,) = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
+    checked = []
+    for name, command in sub.choices.items():
+        for action in command._actions:
+            if "--out" in action.option_strings and action.default is not None:
+                assert re.search(f"default:? {action.default}\\b", action.help), (name, action.help)
+                checked.append(name)
+    assert {"filter", "table", "demo", "measured", "report"} <= set(checked), checked
 
 
 def test_filter_writes_tables_and_plot(tmp_path):
