@@ -154,6 +154,18 @@ def register(subparsers) -> None:
     from filters.models import names
 
     fast = names(fast=True)
+
+    def fast_models(text: str) -> list[str]:
+        chosen = model_list(text)
+        slow = [m for m in chosen if m not in fast]
+        if slow:
+            raise argparse.ArgumentTypeError(
+                f"the demo runs fast models only ({', '.join(fast)}), got {', '.join(slow)}: "
+                "run a slow model on a scene with 'contact-filters filter --models', which "
+                "announces its cost first"
+            )
+        return chosen
+
     d = subparsers.add_parser(
         "demo",
         help="the seed's scenes through every fast model (CSV + PNG)",
@@ -165,9 +177,9 @@ def register(subparsers) -> None:
     )
     d.add_argument(
         "--models",
-        type=model_list,
+        type=fast_models,
         default=list(fast),
-        help=f"comma-separated models (default {','.join(fast)})",
+        help=f"comma-separated fast models (default: all of them, {','.join(fast)})",
     )
     add_scene_arguments(d, default_load=50e3)
     d.set_defaults(_run=guarded(_cmd_demo))

@@ -538,6 +538,13 @@ CLI_CASES = [
     ),
     ("demo-out-under-a-file", ["demo", "--out", "afile/x"], "--out 'afile/x'", 2),
     ("demo-models-empty", ["demo", "--models", "", *_OUT], "--models: empty list", 2),
+    (
+        "demo-slow-model",
+        ["demo", "--models", "window,fem", *_OUT],
+        "--models: the demo runs fast models only (window, mattress, remington, elastic_line), "
+        "got fem",
+        2,
+    ),
     ("demo-load-negative", ["demo", "--load", "-1", *_OUT], "--load", 2),
     ("demo-load-beyond-hertz", ["demo", "--load", "1e12", *_OUT], "--load", 2),
     # reference
