@@ -581,8 +581,31 @@ def _parse_table(
             f"{max(idx)} was asked for"
         )
     d, z = _column(path, rows, idx[0], decimal), _column(path, rows, idx[1], decimal)
-    note = f"delimiter {delim!r}, decimal {decimal!r}, columns {idx}"
-    return d, z, note
+    aligned = header is not None and len(header) == len(rows[0])  # one name per column
+    names = [header[i] if aligned else None for i in idx]
+    return d, z, names
+
+
+#: A unit at the end of a column name: ``distance_mm``, ``roughness um``, ``x [mm]``,
+#: ``r(um)``, ``x/m`` (not ``y=8mm``, a lateral position).
+_NAME_UNIT = re.compile(r"(?:^|[_\s\[(/])(m|cm|mm|um|µm|μm|micron|nm)[\])]?$", re.IGNORECASE)
+
+
+def _check_column_units(name: str, columns, units, parameters) -> None:
+    """ValueError when a column's header name ends with a unit (:data:`_NAME_UNIT`) that
+    is not the unit given for it: a file whose header says ``roughness_um`` read with
+    ``displacement_unit="mm"`` would be 1000 times too rough, yet plausible."""
+    for col, unit, parameter in zip(columns, units, parameters, strict=True):
+        m = _NAME_UNIT.search(col.strip()) if col else None
+        if m is None:
+            continue
+        said = m.group(1).lower()
+        if said in UNITS and not math.isclose(UNITS[said], UNITS[unit.strip()]):
+            raise ValueError(
+                f"{name}: the header names column {col!r} in {said}, but {parameter} is "
+                f"{unit.strip()!r}; pass {parameter}={said!r} (or rename the column if its "
+                "name is wrong)"
+            )
 
 
 def _uniformise(
@@ -671,7 +694,10 @@ def read_profile(
     Units are declared, never guessed: the values are converted to metres and
     checked for plausibility (sample spacing within 1 um .. 0.1 m, rms roughness
     about the mean within 1 nm .. 5 mm); a value outside raises ValueError saying
-    what the declared unit implies and which unit would be plausible.
+    what the declared unit implies and which unit would be plausible. A header whose
+    column name ends with a unit (``distance_mm``, ``roughness [um]``) must agree with
+    the declared unit of that column (ValueError otherwise: ``roughness_um`` read as mm
+    would pass the plausibility check, 1000 times too rough).
 
     The distance must be strictly increasing and uniform; deviations of up to 1 % of
     the mean spacing from the uniform grid through the first and last distances
@@ -712,8 +738,9 @@ def read_profile(
     Raises
     ------
     ValueError
-        Unknown unit, implausible spacing or rms for the declared units, malformed
-        rows, non-uniform or unsorted distance (without ``resample``).
+        Unknown unit, implausible spacing or rms for the declared units, a header
+        naming another unit, malformed rows, non-uniform or unsorted distance (without
+        ``resample``).
 
     References
     ----------
@@ -748,8 +775,11 @@ def read_profile(
     if delimiter is not None and delimiter.isspace():
         delimiter = None  # any run of whitespace
     name = os.fspath(path) if isinstance(path, str | os.PathLike) else repr(path)
-    d, z, _ = _parse_table(
+    d, z, names = _parse_table(
         path, delimiter=delimiter, decimal=decimal, comments=tuple(comments), columns=columns
+    )
+    _check_column_units(
+        name, names, (distance_unit, displacement_unit), ("distance_unit", "displacement_unit")
     )
     d = d * du
     z = z * zu
@@ -974,6 +1004,8 @@ def read_profile_lines(
         )
     if ncol < 2:
         raise ValueError(f"{name}: needs a distance column and at least one roughness column")
+    if header is not None and len(header) == ncol:  # the roughness columns name positions
+        _check_column_units(name, header[:1], (distance_unit,), ("distance_unit",))
     d = _column(path, rows, 0, dec) * UNITS[distance_unit.strip()]
     zu = UNITS[displacement_unit.strip()]
     xs, lines = None, []

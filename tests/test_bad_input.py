@@ -80,6 +80,10 @@ def workdir(tmp_path, monkeypatch):
     (tmp_path / "columns.txt").write_text(lines + "\n")
     (tmp_path / "columns_desc.txt").write_text("x y=8mm y=0mm y=-8mm\n" + lines + "\n")
     (tmp_path / "ragged.txt").write_text(lines + "\n1000.25 0.1 0.2\n")
+    # a header that names its units (mm, um), for a file read with other units
+    (tmp_path / "named.csv").write_text("distance_mm;roughness_um\n" + _profile_text(x, r, ";"))
+    named_lines = "x_cm y=-8mm y=0mm y=8mm\n" + lines + "\n"  # says cm, sampled as mm
+    (tmp_path / "named_lines.txt").write_text(named_lines)
     (tmp_path / "afile").write_text("not a folder\n")
     (tmp_path / "adir").mkdir()
     (tmp_path / "adir" / "keep.txt").write_text("unchanged\n")
@@ -198,6 +202,13 @@ CLI_CASES = [
             *_OUT,
         ],
         "--profile 'short.txt'",
+        2,
+    ),
+    (
+        "filter-profile-header-says-um",
+        [*_F, "--profile", "named.csv", "--distance-unit", "mm", "--displacement-unit", "mm"]
+        + _OUT,
+        "the header names column 'roughness_um' in um, but --displacement-unit is 'mm'",
         2,
     ),
     (
@@ -706,6 +717,13 @@ CLI_CASES = [
         2,
     ),
     (
+        "measured-header-says-mm",
+        ["measured", "named_lines.txt", "--distance-unit", "mm", "--displacement-unit", "um"]
+        + ["--models", "window", *_OUT],
+        "the header names column 'x_cm' in cm, but --distance-unit is 'mm'",
+        2,
+    ),
+    (
         "measured-columns-ragged",
         [*_M, "ragged.txt", "--lateral=-8,0,8", *_OUT],
         "has 3 columns, the first row 4",
@@ -1090,6 +1108,12 @@ API_CASES = [
         lambda: roughness.read_profile("nanfirst.txt", distance_unit="mm", displacement_unit="um"),
         ValueError,
         "non-finite value 'nan'",
+    ),
+    (
+        "read-header-unit-disagrees",
+        lambda: roughness.read_profile("named.csv", distance_unit="m", displacement_unit="um"),
+        ValueError,
+        "the header names column 'distance_mm' in mm, but distance_unit is 'm'",
     ),
     (
         "read-lateral-decreasing",
