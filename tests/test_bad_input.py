@@ -609,6 +609,12 @@ CLI_CASES = [
     ),
     ("reference-no-action", ["reference"], "generate or check", 2),
     (
+        "reference-check-flag-missing-folder",
+        ["reference", "--check", "--directory", "/nonexistent"],
+        "--directory '/nonexistent': no such folder",
+        2,
+    ),
+    (
         "reference-generate-unknown-level",
         [
             "reference",

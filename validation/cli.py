@@ -70,8 +70,17 @@ def register(subparsers) -> None:
     gen.add_argument("--no-progress", action="store_true", help="no progress bars")
     gen.add_argument("--directory", type=Path, help="output folder (default validation/reference)")
     chk = ref_sub.add_parser("check", help="verify stored files (schema, checksum)")
-    chk.add_argument("--directory", type=Path)
+    chk.add_argument(
+        "--directory", type=Path, help="folder to check (default validation/reference)"
+    )
     ref.add_argument("--check", action="store_true", help="same as 'reference check'")
+    ref.add_argument(
+        "--directory",
+        dest="check_directory",
+        type=Path,
+        metavar="DIRECTORY",
+        help="the folder --check checks (default validation/reference)",
+    )
     ref.set_defaults(_run=guarded(functools.partial(_cmd_reference, parser=ref)))
 
 
@@ -85,6 +94,10 @@ def _cmd_reference(args: argparse.Namespace, *, parser: argparse.ArgumentParser)
             parser.error("reference needs an action: generate or check (or --check)")
         args.action = "check"
         args.directory = None
+    if args.check_directory is not None:
+        if args.action == "generate":
+            parser.error("--directory of generate goes after it: reference generate --directory")
+        args.directory = args.directory or args.check_directory
     directory = args.directory or store.REFERENCE_DIR
     if args.action == "check":
         if not Path(directory).is_dir():

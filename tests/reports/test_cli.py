@@ -172,3 +172,21 @@ def test_filter_models_auto_with_the_stored_map(tmp_path, capsys):
     assert [ln for ln in head if not ln.startswith("#")][
         0
     ] == "wavelength_m,filter_effect_window_dB"
+
+
+def test_reference_check_flag_takes_a_directory(tmp_path, capsys):
+    """``reference --check --directory D`` shall check D like ``reference check
+    --directory D`` (--check is documented as the same; the folder was refused as an
+    invalid ACTION)."""
+    import shutil
+
+    from validation import store
+
+    ref = tmp_path / "reference"
+    shutil.copytree(store.REFERENCE_DIR, ref, ignore=shutil.ignore_patterns(".partial"))
+    assert cli.main(["reference", "--check", "--directory", str(ref)]) == 0
+    assert f"in {ref} against" in capsys.readouterr().err
+    (ref / "hertz_smooth__window__default.csv").unlink()
+    for argv in (["--check", "--directory", str(ref)], ["--directory", str(ref), "check"]):
+        assert cli.main(["reference", *argv]) == 1
+        assert "hertz_smooth__window__default: declared stored" in capsys.readouterr().err
