@@ -429,7 +429,9 @@ def register(
         "or both (default both; load only for --shape dipped, whose plateau r = h is not "
         "the undisturbed rail level the blocked force needs)",
     )
-    f.add_argument("--out", type=Path, default=Path("out/filter"), help="output folder")
+    f.add_argument(
+        "--out", type=Path, default=Path("out/filter"), help="output folder (default out/filter)"
+    )
     add_scene_arguments(f)
     f.set_defaults(
         _run=guarded(functools.partial(_cmd_filter, plot=plot_filter_effect, select=select_model))
@@ -621,11 +623,18 @@ def _profile_from_args(
                 wheel_radius=scene.wheel_radius,
             )
             _check_roughness(scene, r, "--curvature-ratio with --wavelength")
+            amplitude = roughness.amplitude_for_curvature_ratio(
+                wavelength=lam,
+                curvature_ratio=args.curvature_ratio,
+                wheel_radius=scene.wheel_radius,
+            )
+            ratio = f", curvature ratio {args.curvature_ratio:g}"
         else:
             amplitude = args.amplitude if args.amplitude is not None else 10e-6
             _check_roughness(scene, [amplitude], "--amplitude")
             r = roughness.cosine(x, wavelength=lam, amplitude=amplitude)
-        return x, r, f"cosine lambda={lam:.6g} m", None
+            ratio = ""
+        return x, r, f"cosine lambda={lam:.6g} m, amplitude A={amplitude:.6g} m{ratio}", None
     if args.shape == "dipped":
         _check_roughness(scene, [args.depth], "--depth")
         dx = args.dx or 2 * a / 160
@@ -1238,7 +1247,9 @@ def _add_table(sub, plot, select) -> None:
         help="period of each realisation, with its unit or in m (default: long enough for "
         "every band, 8.7 m; shorter is cheaper and leaves the long bands empty)",
     )
-    p.add_argument("--out", type=Path, default=Path("out/table"), help="output folder")
+    p.add_argument(
+        "--out", type=Path, default=Path("out/table"), help="output folder (default out/table)"
+    )
     p.set_defaults(_run=guarded(functools.partial(_cmd_table, plot=plot, select=select)))
 
 

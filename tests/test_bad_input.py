@@ -80,6 +80,10 @@ def workdir(tmp_path, monkeypatch):
     (tmp_path / "columns.txt").write_text(lines + "\n")
     (tmp_path / "columns_desc.txt").write_text("x y=8mm y=0mm y=-8mm\n" + lines + "\n")
     (tmp_path / "ragged.txt").write_text(lines + "\n1000.25 0.1 0.2\n")
+    # a header that names its units (mm, um), for a file read with other units
+    (tmp_path / "named.csv").write_text("distance_mm;roughness_um\n" + _profile_text(x, r, ";"))
+    named_lines = "x_cm y=-8mm y=0mm y=8mm\n" + lines + "\n"  # says cm, sampled as mm
+    (tmp_path / "named_lines.txt").write_text(named_lines)
     (tmp_path / "afile").write_text("not a folder\n")
     (tmp_path / "adir").mkdir()
     (tmp_path / "adir" / "keep.txt").write_text("unchanged\n")
@@ -198,6 +202,13 @@ CLI_CASES = [
             *_OUT,
         ],
         "--profile 'short.txt'",
+        2,
+    ),
+    (
+        "filter-profile-header-says-um",
+        [*_F, "--profile", "named.csv", "--distance-unit", "mm", "--displacement-unit", "mm"]
+        + _OUT,
+        "--displacement-unit 'mm', but the header names column 1 'roughness_um', in 'um'",
         2,
     ),
     (
@@ -469,6 +480,12 @@ CLI_CASES = [
         "--sample-rate: must be in [10000, 1e+08]",
         2,
     ),
+    (
+        "interaction-sample-rate-unstable",
+        [*_I, "--sample-rate", "10000", *_OUT],
+        "--sample-rate must be >= 1.286e+04 Hz for this wheel at P0 = 25000 N",
+        2,
+    ),
     ("interaction-speed-negative", [*_I, "--speed", "-3", *_OUT], "--speed: must be > 0", 2),
     ("interaction-load-zero", [*_I, "--load", "0", *_OUT], "--load: must be > 0", 2),
     ("interaction-load-beyond-hertz", [*_I, "--load", "1e12", *_OUT], "--load", 2),
@@ -503,6 +520,24 @@ CLI_CASES = [
         "--contact: invalid choice",
         2,
     ),
+    (
+        "interaction-prefilter-without-hertz",
+        [*_I, "--contact", "mattress", "--prefilter", "window", *_OUT],
+        "--prefilter applies to --contact hertz only (--contact mattress filters in the loop)",
+        2,
+    ),
+    (
+        "interaction-duration-longer-than-the-case",
+        [*_I[:-2], "--duration", "1000", *_OUT],
+        "--duration must be <= ",
+        2,
+    ),
+    (
+        "interaction-duration-shorter-than-a-step",
+        [*_I[:-2], "--duration", "1e-6", *_OUT],
+        "--duration 1e-06 s is shorter than one time step 2.5e-05 s",
+        2,
+    ),
     ("interaction-negative-seed", [*_I, "--seed", "-1", *_OUT], "--seed", 2),
     ("interaction-no-out", _I, "--out", 2),
     # demo
@@ -514,6 +549,13 @@ CLI_CASES = [
     ),
     ("demo-out-under-a-file", ["demo", "--out", "afile/x"], "--out 'afile/x'", 2),
     ("demo-models-empty", ["demo", "--models", "", *_OUT], "--models: empty list", 2),
+    (
+        "demo-slow-model",
+        ["demo", "--models", "window,fem", *_OUT],
+        "--models: the demo runs fast models only (window, mattress, remington, elastic_line), "
+        "got fem",
+        2,
+    ),
     ("demo-load-negative", ["demo", "--load", "-1", *_OUT], "--load", 2),
     ("demo-load-beyond-hertz", ["demo", "--load", "1e12", *_OUT], "--load", 2),
     # reference
@@ -566,6 +608,36 @@ CLI_CASES = [
         2,
     ),
     ("reference-no-action", ["reference"], "generate or check", 2),
+    (
+        "reference-check-flag-missing-folder",
+        ["reference", "--check", "--directory", "/nonexistent"],
+        "--directory '/nonexistent': no such folder",
+        2,
+    ),
+    (
+        "reference-generate-unknown-level",
+        [
+            "reference",
+            "generate",
+            "--case",
+            "hertz_smooth",
+            "--model",
+            "window",
+            "--level",
+            "fine",
+            "--directory",
+            "out",
+        ],
+        "--level 'fine': unknown level of the model(s) window; choose from ['default']",
+        2,
+    ),
+    (
+        "reference-check-flag-with-generate",
+        ["reference", "--check", "generate", "--case", "hertz_smooth", "--model", "window"]
+        + ["--directory", "out"],
+        "--check checks the stored files; it is not allowed with generate",
+        2,
+    ),
     # report
     (
         "report-out-not-html",
@@ -648,6 +720,13 @@ CLI_CASES = [
         "measured-columns-header-decreasing",
         [*_M, "columns_desc.txt", *_OUT],
         "which are not strictly increasing",
+        2,
+    ),
+    (
+        "measured-header-says-mm",
+        ["measured", "named_lines.txt", "--distance-unit", "mm", "--displacement-unit", "um"]
+        + ["--models", "window", *_OUT],
+        "--distance-unit 'mm', but the header names column 0 'x_cm', in 'cm'",
         2,
     ),
     (
@@ -1043,6 +1122,12 @@ API_CASES = [
         "non-finite value 'nan'",
     ),
     (
+        "read-header-unit-disagrees",
+        lambda: roughness.read_profile("named.csv", distance_unit="m", displacement_unit="um"),
+        ValueError,
+        "distance_unit='m', but the header names column 0 'distance_mm', in 'mm'",
+    ),
+    (
         "read-lateral-decreasing",
         lambda: roughness.read_profiles(
             ["good.txt", "good2.txt"],
@@ -1166,6 +1251,23 @@ def test_internal_error_is_one_line_and_debug_shows_the_traceback(workdir, capsy
         with pytest.raises(KeyError, match="planted bug"):
             cli.main(debug_argv)
     assert not (workdir / "out").exists()
+
+
+def test_non_convergence_names_the_options_of_the_command(capsys):
+    """A solver that does not converge shall exit 1 with one line in which the command's
+    parameters are written as its options (as for a bad value)."""
+    import argparse
+
+    from filters._cli import run_guarded
+    from filters.errors import ConvergenceError
+
+    def diverge(args):
+        raise ConvergenceError("diverged: increase sample_rate", reason="non-finite state")
+
+    args = argparse.Namespace(command="interaction", sample_rate=1e4)
+    assert run_guarded(diverge, args) == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "increase --sample-rate" in err[0], err
 
 
 def test_report_with_a_failed_section_exits_non_zero(workdir, capsys, monkeypatch):

@@ -70,19 +70,34 @@ def register(subparsers) -> None:
     gen.add_argument("--no-progress", action="store_true", help="no progress bars")
     gen.add_argument("--directory", type=Path, help="output folder (default validation/reference)")
     chk = ref_sub.add_parser("check", help="verify stored files (schema, checksum)")
-    chk.add_argument("--directory", type=Path)
+    chk.add_argument(
+        "--directory", type=Path, help="folder to check (default validation/reference)"
+    )
     ref.add_argument("--check", action="store_true", help="same as 'reference check'")
+    ref.add_argument(
+        "--directory",
+        dest="check_directory",
+        type=Path,
+        metavar="DIRECTORY",
+        help="the folder --check checks (default validation/reference)",
+    )
     ref.set_defaults(_run=guarded(functools.partial(_cmd_reference, parser=ref)))
 
 
 def _cmd_reference(args: argparse.Namespace, *, parser: argparse.ArgumentParser) -> int:
     from validation import cases, manifest, store
 
+    if args.check and args.action == "generate":
+        parser.error("--check checks the stored files; it is not allowed with generate")
     if args.action is None:
         if not args.check:
             parser.error("reference needs an action: generate or check (or --check)")
         args.action = "check"
         args.directory = None
+    if args.check_directory is not None:
+        if args.action == "generate":
+            parser.error("--directory of generate goes after it: reference generate --directory")
+        args.directory = args.directory or args.check_directory
     directory = args.directory or store.REFERENCE_DIR
     if args.action == "check":
         if not Path(directory).is_dir():
@@ -100,6 +115,13 @@ def _cmd_reference(args: argparse.Namespace, *, parser: argparse.ArgumentParser)
     for m in args.model or ():
         if m not in MODELS:
             raise OptionError(f"--model {m!r}: unknown model; choose from {sorted(MODELS)}")
+    levels = sorted({lv for m in args.model or cases.LEVELS for lv in cases.LEVELS.get(m, ())})
+    for lv in args.level or ():
+        if lv not in levels:
+            raise OptionError(
+                f"--level {lv!r}: unknown level of the model(s) "
+                f"{', '.join(args.model or sorted(cases.LEVELS))}; choose from {levels}"
+            )
     manifest.generate(
         args.case,
         args.model,

@@ -68,15 +68,17 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--prefilter",
         choices=[*sorted(prefilters()), "none"],
-        default="mattress",
-        help="quasi-static filter applied to the roughness of a hertz run",
+        help="quasi-static filter applied to the roughness of a --contact hertz run "
+        "(default mattress: the seed's run (a)); the other contacts filter in the loop",
     )
     p.add_argument("--duration", type=positive("s"), help="simulated time [s] > 0")
     p.add_argument(
         "--sample-rate",
         type=in_range(SAMPLE_RATE_RANGE[0], SAMPLE_RATE_RANGE[1], "Hz"),
         default=40e3,
-        help=f"1/dt [Hz] in [{SAMPLE_RATE_RANGE[0]:g}, {SAMPLE_RATE_RANGE[1]:g}] (default 40k)",
+        help=f"1/dt [Hz] in [{SAMPLE_RATE_RANGE[0]:g}, {SAMPLE_RATE_RANGE[1]:g}] (default 40k); "
+        "a rate where the time stepping is unstable is refused (below about 13 kHz at 25 "
+        "to 50 kN: the wheel's contact-mass resonance)",
     )
     p.add_argument("--seed", type=integer(0), default=1, help="seed >= 0 of random roughness cases")
     p.add_argument("--out", type=Path, required=True, help="output folder")
@@ -125,9 +127,15 @@ def run(args: argparse.Namespace, *, plot: Callable | None = None) -> int:
                 )
             except ValueError as exc:
                 raise read_error("--profile", path, exc) from None
+        if args.prefilter is not None and args.contact != "hertz":
+            raise OptionError(
+                f"--prefilter applies to --contact hertz only (--contact {args.contact} "
+                "filters in the loop), got --prefilter " + args.prefilter
+            )
+        prefilter = args.prefilter or "mattress"
         options = InteractionOptions(
             contact=args.contact,
-            prefilter=None if args.prefilter == "none" else args.prefilter,
+            prefilter=None if prefilter == "none" else prefilter,
             duration=args.duration,
             sample_rate=args.sample_rate,
         )

@@ -1,5 +1,6 @@
 """The application's command line (reports/cli.py): every layer's commands, with figures."""
 
+import re
 import tomllib
 from pathlib import Path
 
@@ -22,6 +23,22 @@ def test_help_lists_every_layers_commands(capsys):
     out = capsys.readouterr().out
     for command in ("filter", "measured", "table", "interaction", "reference", "demo", "report"):
         assert f"    {command}" in out, command
+
+
+def test_every_out_help_states_the_folder_used_by_default():
+    """The help of every command's --out shall name the default the command really uses
+    (filter, table and demo wrote into out/<command> without saying so)."""
+    import argparse
+
+    parser = cli.build_app_parser()
+    (sub,) = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
+    checked = []
+    for name, command in sub.choices.items():
+        for action in command._actions:
+            if "--out" in action.option_strings and action.default is not None:
+                assert re.search(f"default:? {action.default}\\b", action.help), (name, action.help)
+                checked.append(name)
+    assert {"filter", "table", "demo", "measured", "report"} <= set(checked), checked
 
 
 def test_filter_writes_tables_and_plot(tmp_path):
@@ -155,3 +172,21 @@ def test_filter_models_auto_with_the_stored_map(tmp_path, capsys):
     assert [ln for ln in head if not ln.startswith("#")][
         0
     ] == "wavelength_m,filter_effect_window_dB"
+
+
+def test_reference_check_flag_takes_a_directory(tmp_path, capsys):
+    """``reference --check --directory D`` shall check D like ``reference check
+    --directory D`` (--check is documented as the same; the folder was refused as an
+    invalid ACTION)."""
+    import shutil
+
+    from validation import store
+
+    ref = tmp_path / "reference"
+    shutil.copytree(store.REFERENCE_DIR, ref, ignore=shutil.ignore_patterns(".partial"))
+    assert cli.main(["reference", "--check", "--directory", str(ref)]) == 0
+    assert f"in {ref} against" in capsys.readouterr().err
+    (ref / "hertz_smooth__window__default.csv").unlink()
+    for argv in (["--check", "--directory", str(ref)], ["--directory", str(ref), "check"]):
+        assert cli.main(["reference", *argv]) == 1
+        assert "hertz_smooth__window__default: declared stored" in capsys.readouterr().err

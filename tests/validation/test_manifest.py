@@ -58,7 +58,7 @@ def test_the_stored_files_match_the_manifest_exactly():
 
 def test_a_deleted_file_is_reported_with_its_command(refcopy):
     """Deleting a declared file (either half of the pair) shall be a problem naming the
-    file and the command that regenerates it."""
+    file and the command that regenerates it into the folder checked."""
     (refcopy / f"{DELETED}.csv").unlink()
     (refcopy / f"{DELETED}.json").unlink()
     (refcopy / "dipped_50kN__fem__coarse.json").unlink()
@@ -66,7 +66,8 @@ def test_a_deleted_file_is_reported_with_its_command(refcopy):
     assert not result.ok
     text = "\n".join(result.problems)
     assert f"{DELETED}: declared stored but .csv and .json missing" in text
-    assert "--case fig6_cr10 --model fem --level fine'" in text
+    # the command writes into the folder checked, not into the repository's reference data
+    assert f"--case fig6_cr10 --model fem --level fine --directory {refcopy}'" in text
     assert "dipped_50kN__fem__coarse: declared stored but .json missing" in text
     assert "problem(s)" in result.summary()
 
@@ -98,6 +99,25 @@ def test_a_tampered_sidecar_in_a_subfolder_is_reported(refcopy):
     assert len(problems) == 1 and problems[0].startswith("fig2_random/summary: "), problems
 
 
+@pytest.mark.parametrize(
+    ("content", "why"),
+    [(b"\x00\x01\xff\xfe", "not UTF-8 text"), (b"[]\n", "an array, not an object")],
+)
+def test_a_sidecar_that_is_not_a_json_object_is_reported(refcopy, content, why):
+    """A sidecar overwritten with binary bytes or with JSON that is not an object shall be
+    one problem naming the file (the check goes on), not an exception that stops it."""
+    stem = "dipped_100kN__boussinesq__coarse"
+    (refcopy / f"{stem}.json").write_bytes(content)
+    (refcopy / "fields" / "cosine_peak__fe.json").write_bytes(content)
+    result = manifest.check(refcopy)
+    assert result.problems == (
+        f"{stem}: {refcopy / stem}.json is not a JSON sidecar ({why})",
+        f"fields/cosine_peak__fe: {refcopy}/fields/cosine_peak__fe.json is not a JSON "
+        f"sidecar ({why})",
+    ), result.problems
+    assert store.status(stem, directory=refcopy) == "stale"
+
+
 def test_a_file_made_at_other_options_is_reported(refcopy):
     """A declared file whose sidecar records other options than its level declares (a
     file of another level or coverage, or a declaration changed without regenerating)
@@ -114,7 +134,7 @@ def test_a_file_made_at_other_options_is_reported(refcopy):
     assert len(problems) == 1, problems
     assert problems[0].startswith("fig6_cr1__fem__coarse: made with options {")
     assert "'resolution': 8.0" in problems[0] and "'resolution': 6.0" in problems[0]
-    assert "--case fig6_cr1 --model fem --level coarse'" in problems[0]
+    assert f"--case fig6_cr1 --model fem --level coarse --directory {refcopy}'" in problems[0]
 
 
 def test_plan_selects_declared_files_only():
