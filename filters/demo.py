@@ -15,8 +15,10 @@ Writes CSV tables (units in the column names); the ``demo`` command of the appli
 
 from __future__ import annotations
 
+import os
 import sys
 from collections.abc import Sequence
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -24,9 +26,17 @@ import numpy as np
 from . import analysis, roughness
 from ._io import scene_comment as _scene_comment
 from ._io import write_csv as _write_csv
+from .models import prepare
 from .scene import Scene
 
 __all__ = ["write_tables"]
+
+
+def _cores() -> int:
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not on Linux
+        return os.cpu_count() or 1
 
 
 def _bar(total: int, desc: str):
@@ -142,16 +152,27 @@ def write_tables(out: Path, *, models: Sequence[str], scene: Scene | None = None
     x = np.arange(int(np.ceil(1.0 / dx)) + 1) * dx
     per_model: dict[str, list[np.ndarray]] = {m: [] for m in models}
     centres = None
+    rough = [
+        roughness.random_from_spectrum(x, spectrum="wheel_cast_iron_block", seed=seed)
+        for seed in range(6)
+    ]
     with _bar(6 * len(models), "Fig. 2 random wheel roughness") as bar:
-        for seed in range(6):
-            r = roughness.random_from_spectrum(x, spectrum="wheel_cast_iron_block", seed=seed)
-            for m in models:
+        for m in models:
+            prepare(m, scene)  # one-time set-up before the threads share it
+
+            def one(r, m=m):
                 (run,) = analysis.run_profile(
                     scene, x, r, models=[m], axis="frequency", speed=speed
                 )
-                centres = run.band_centres
-                per_model[m].append(run.filter_effect)
                 bar.update()
+                return run
+
+            # the realisations are independent: solved side by side (the compiled sweeps
+            # release the GIL; the elastic line takes most of the demo's time here)
+            with ThreadPoolExecutor(max_workers=_cores()) as pool:
+                runs = list(pool.map(one, rough))
+            centres = runs[0].band_centres
+            per_model[m] = [run.filter_effect for run in runs]
     heads, cols = ["frequency_Hz"], [centres]
     for m in models:
         curves = np.array(per_model[m])

@@ -123,6 +123,7 @@ from __future__ import annotations
 import functools
 import math
 import os
+import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
@@ -429,16 +430,25 @@ class _Tables:
         self.tabz = np.zeros((4, 1))
         self.selft = np.zeros(4)
         self.seconds = 0.0  # spent building them, in this process
+        # solves on several threads share the tables: growing them and reading a
+        # consistent set (snapshot) hold this lock
+        self.lock = threading.Lock()
 
     def ensure(self, kmax: int, bmax: float) -> None:
         """Cover strip offsets up to ``kmax`` and widths up to ``bmax`` [strip lengths]."""
-        if kmax <= self.kmax and bmax <= self.bmax:
-            return
-        t0 = time.perf_counter()
-        try:
-            self._grow(kmax, bmax)
-        finally:
-            self.seconds += time.perf_counter() - t0
+        with self.lock:
+            if kmax <= self.kmax and bmax <= self.bmax:
+                return
+            t0 = time.perf_counter()
+            try:
+                self._grow(kmax, bmax)
+            finally:
+                self.seconds += time.perf_counter() - t0
+
+    def snapshot(self) -> tuple:
+        """(tab, tabz, selft, grid) as one consistent set for the kernels."""
+        with self.lock:
+            return self.tab, self.tabz, self.selft, self.grid()
 
     def _grow(self, kmax: int, bmax: float) -> None:
         if bmax > self.bmax:
@@ -632,7 +642,7 @@ def prepare(scene: Scene, **options) -> float:
 
 
 def _kernel_tables() -> tuple:
-    return _TABLES.tab, _TABLES.tabz, _TABLES.selft, _TABLES.grid()
+    return _TABLES.snapshot()
 
 
 def resolution_for(
