@@ -765,9 +765,11 @@ def cost_per_position(
     cast-iron block wheel roughness at 50 kN, a/80 sampling; the slower question, the
     blocked force): 0.20, 0.51, 0.97 and 2.44 ms at N = 8, 12, 16 and 24 (the fit gives
     0.20, 0.51, 0.98, 2.5). Smooth profiles cost less (the dipped joint: 71 us at N = 8).
-    For time estimates of long runs (the command line's); the registry's ``cost`` is the
-    typical figure that orders the models. ``options`` other than the two resolutions
-    (window, tol, max_iter) are accepted and do not enter the estimate.
+    For time estimates of long runs (the command line's), on one core: a sweep of more
+    than :data:`SWEEP_CHUNK` positions runs on several threads and takes less (``workers``,
+    :class:`Options`); the registry's ``cost`` is the typical figure that orders the
+    models. ``options`` other than the two resolutions (window, tol, max_iter, workers)
+    are accepted and do not enter the estimate.
 
     Examples
     --------
