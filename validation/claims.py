@@ -14,6 +14,7 @@ tests each claim as a claim (strict expected failures where the seed is contradi
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -930,6 +931,16 @@ def table(*, directory: Path = store.REFERENCE_DIR) -> list[dict]:
     return rows
 
 
-if __name__ == "__main__":
+def main(argv=None) -> int:
+    """``python -m validation.claims``: print every claim with its measured verdict
+    (reads the stored data, writes nothing)."""
+    from ._main import parser
+
+    parser("validation.claims", __doc__, out=None).parse_args(argv)
     for r in table():
         print(f"[{r['verdict']}] {r['section']}: {r['claim']}\n   {r['measured']}\n   {r['why']}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -395,7 +395,18 @@ def generate(
     return done
 
 
-if __name__ == "__main__":
-    for key, result in generate().items():
+def main(argv=None) -> int:
+    """``python -m validation.fields [--out DIR]``: solve the stale render fields and
+    store them in ``DIR`` (default :data:`FIELDS_DIR`)."""
+    from ._main import output_dir, parser
+
+    p = parser("validation.fields", __doc__, out=FIELDS_DIR)
+    out = output_dir(p, p.parse_args(argv).out)
+    for key, result in generate(out).items():
         print(f"{key}: {result}")
-    print(f"fields in {FIELDS_DIR}; draw them with 'contact-filters report'")
+    print(f"fields in {out}; draw them with 'contact-filters report'")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

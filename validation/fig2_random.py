@@ -625,23 +625,34 @@ def load_summary(directory: Path = REFERENCE_DIR) -> tuple[dict[str, np.ndarray]
 
 
 def main(argv=None) -> int:
-    """Recompute and store (``python -m validation.fig2_random``); with the argument
-    ``fem`` only the finite-element band check (:func:`compute_fem_bands`)."""
-    argv = sys.argv[1:] if argv is None else argv
-    if argv and argv[0] == "fem":
+    """Recompute and store (``python -m validation.fig2_random [--out DIR]``, default
+    :data:`REFERENCE_DIR`); with the argument ``fem`` only the finite-element band check
+    (:func:`compute_fem_bands`)."""
+    from ._main import output_dir, parser
+
+    p = parser("validation.fig2_random", __doc__, out=REFERENCE_DIR)
+    p.add_argument(
+        "part",
+        nargs="?",
+        choices=["fem"],
+        help="fem: only the finite-element band check (default: everything else)",
+    )
+    args = p.parse_args(argv)
+    out = output_dir(p, args.out)
+    if args.part == "fem":
         res = compute_fem_bands(progress=True)
-        print("wrote", store_fem_bands(res))
+        print("wrote", store_fem_bands(res, out))
         for name, eff in res.effect.items():
             print(f"{name:12s}", np.round(eff[0], 2), f"{res.timings[name]:.1f} s")
         return 0
     result = compute(progress=True)
-    for p in store(result):
-        print("wrote", p)
+    for path in store(result, out):
+        print("wrote", path)
     print("divergence:", divergence(result))
     print("timings [s]:", {k: round(v, 2) for k, v in result.timings.items()})
     t0 = time.perf_counter()
     rows = sensitivity()
-    print("wrote", store_sensitivity(rows, wall_time_s=time.perf_counter() - t0))
+    print("wrote", store_sensitivity(rows, out, wall_time_s=time.perf_counter() - t0))
     for r in rows:
         print({k: round(v, 3) for k, v in r.items()})
     print("the figure is drawn by 'contact-filters report' (section: Fig. 2 analogue)")

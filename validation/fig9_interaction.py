@@ -36,6 +36,7 @@ from __future__ import annotations
 
 import math
 import re
+import sys
 import time
 from pathlib import Path
 
@@ -453,10 +454,17 @@ def load_study(directory: Path = DIRECTORY) -> dict[str, np.ndarray]:
     return {k: np.array([r[k] for r in rows]) for k in _STUDY_COLUMNS}
 
 
-if __name__ == "__main__":
+def main(argv=None) -> int:
+    """``python -m validation.fig9_interaction [--out DIR]``: compute the Fig. 9 analogue
+    and the corrugation study, write them to ``DIR`` (default :data:`DIRECTORY`) and
+    print them."""
+    from ._main import output_dir, parser
+
+    p = parser("validation.fig9_interaction", __doc__, out=DIRECTORY)
+    out = output_dir(p, p.parse_args(argv).out)
     t0 = time.perf_counter()
     res = compute()
-    for path in store(res, wall_time_s=time.perf_counter() - t0):
+    for path in store(res, wall_time_s=time.perf_counter() - t0, directory=out):
         print(f"wrote {path}")
     for label, d in res.items():
         print(
@@ -472,7 +480,7 @@ if __name__ == "__main__":
             )
     t0 = time.perf_counter()
     study = corrugation_study()
-    print(f"\nwrote {store_study(study, wall_time_s=time.perf_counter() - t0)}")
+    print(f"\nwrote {store_study(study, wall_time_s=time.perf_counter() - t0, directory=out)}")
     print("  lambda  level  A [um]   CR  f_ND  loss b  Fmax/P0  max deviation force/rail/wheel")
     for i in range(study["level_dB"].size):
         print(
@@ -484,3 +492,8 @@ if __name__ == "__main__":
             + ("  (a model raised)" if study["failed"][i] else "")
         )
     print("\nthe figure is drawn by 'contact-filters report' (section: Fig. 9 analogue)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -507,10 +507,16 @@ def verdicts(res: dict) -> list[dict]:
     return out
 
 
-if __name__ == "__main__":
+def main(argv=None) -> int:
+    """``python -m validation.speed_accuracy [--out DIR]``: compute the table against the
+    stored references, write it to ``DIR`` (default the stored data folder) and print it."""
+    from ._main import output_dir, parser
+
+    p = parser("validation.speed_accuracy", __doc__, out=store.REFERENCE_DIR)
+    out = output_dir(p, p.parse_args(argv).out)
     t0 = time.perf_counter()
     res = run()
-    print(store_results(res, wall_time_s=time.perf_counter() - t0))
+    print(store_results(res, wall_time_s=time.perf_counter() - t0, directory=out))
     for i, lab in enumerate(res["labels"]):
         case = res["cases"][int(res["case_index"][i])]
         print(
@@ -522,3 +528,8 @@ if __name__ == "__main__":
     for v in verdicts(res):
         print(v)
     print("the chart is drawn by 'contact-filters report' (section: Speed against accuracy)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -368,8 +368,19 @@ def case_maps(case_names=None, *, directory: Path = store.REFERENCE_DIR) -> list
     return out
 
 
-if __name__ == "__main__":
+def main(argv=None) -> int:
+    """``python -m validation.stability [--out DIR]``: compute the map from the stored
+    references and write it to ``DIR`` (default the stored data folder)."""
+    from ._main import output_dir, parser
+
+    p = parser("validation.stability", __doc__, out=store.REFERENCE_DIR)
+    out = output_dir(p, p.parse_args(argv).out)
     t0 = time.perf_counter()
     res = run()
-    print(store_results(res, wall_time_s=time.perf_counter() - t0))
+    print(store_results(res, wall_time_s=time.perf_counter() - t0, directory=out))
     print("the map is drawn by 'contact-filters report' (section: Stability map)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
