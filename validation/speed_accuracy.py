@@ -388,7 +388,10 @@ def store_results(
     Long layout, finite values only: one line per (row, metric) that has a value
     (``row_index``, ``metric_index``, ``value``); the rows (case, model, setting, label,
     error) and the metric names are in the sidecar's parameters. :func:`load` rebuilds
-    the table of :func:`run` (NaN where a metric does not apply)."""
+    the table of :func:`run` (NaN where a metric does not apply). The sidecar's
+    ``sources`` are the code that computes the table (the import closure of this module
+    and of every model's, :func:`validation.store.code_version`), so
+    :func:`validation.store.status` says ``"outdated"`` once that code changed."""
     metrics = list(COLUMNS[3:])
     n = len(res["labels"])
     ri, mi, val = [], [], []
@@ -422,6 +425,11 @@ def store_results(
         },
         wall_time_s=wall_time_s,
         directory=directory,
+        sources=list(
+            store.code_version(
+                ["validation.speed_accuracy", *(info(m).module for m in res["models"])]
+            )["files"]
+        ),
     )
 
 

@@ -43,7 +43,7 @@ import numpy as np
 
 from filters import analysis, bands, boussinesq, roughness
 from filters.errors import ContactFilterError
-from filters.models import cheapest_first, names
+from filters.models import cheapest_first, info, names
 
 from . import cases, compare, store
 
@@ -240,7 +240,10 @@ def run(
 def store_results(
     res: dict, *, directory: Path = store.REFERENCE_DIR, wall_time_s: float = 0.0
 ) -> Path:
-    """Write the map to ``stability_map.csv`` (one row per cell) with provenance."""
+    """Write the map to ``stability_map.csv`` (one row per cell) with provenance; the
+    sidecar's ``sources`` are the code that computes the map (the import closure of this
+    module and of every mapped model's, :func:`validation.store.code_version`), so
+    :func:`validation.store.status` says ``"outdated"`` once that code changed."""
     cols = {
         "curvature_ratio": res["cr"],
         "f_nd": res["f_nd"],
@@ -267,6 +270,11 @@ def store_results(
         },
         wall_time_s=wall_time_s,
         directory=directory,
+        sources=list(
+            store.code_version(
+                ["validation.stability", *(info(m).module for m in (*res["models"], REFERENCE))]
+            )["files"]
+        ),
     )
 
 
