@@ -243,8 +243,8 @@ def _option_mismatches(directory: Path, declared: Iterable[Entry]) -> list[str]:
         if store._canonical(stored) != store._canonical(wanted):
             problems.append(
                 f"{e.stem}: made with options {stored}, the case declares {wanted} for "
-                f"level {e.level}: regenerate it with 'contact-filters reference generate "
-                f"--case {e.case} --model {e.model} --level {e.level}'"
+                f"level {e.level}: regenerate it with "
+                f"'{store.generate_command(e.stem, directory)}'"
             )
     return problems
 
@@ -273,8 +273,7 @@ def check(directory: Path = store.REFERENCE_DIR) -> CheckResult:
         if lost:
             problems.append(
                 f"{e.stem}: declared stored but {' and '.join(lost)} missing in {directory}: "
-                f"regenerate it with 'contact-filters reference generate --case {e.case} "
-                f"--model {e.model} --level {e.level}'"
+                f"regenerate it with '{store.generate_command(e.stem, directory)}'"
             )
     problems += _option_mismatches(directory, declared)
     known = {e.stem for e in declared}

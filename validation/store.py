@@ -40,6 +40,7 @@ import io
 import json
 import os
 import platform
+import shlex
 import subprocess
 from collections.abc import Iterable, Iterator, Mapping
 from importlib import metadata
@@ -67,6 +68,7 @@ __all__ = [
     "check",
     "Checkpoint",
     "fingerprint",
+    "generate_command",
     "ReferenceDataError",
     "CheckpointError",
 ]
@@ -471,15 +473,30 @@ def _json_default(o):
     raise TypeError(f"not JSON serialisable: {type(o).__name__}")
 
 
+def generate_command(stem: str, directory: Path = REFERENCE_DIR) -> str:
+    """The command that generates the stored item ``stem`` into ``directory``: a
+    ``<case>__<model>__<level>`` stem as the generator's three options, and
+    ``--directory`` unless ``directory`` is the stored folder (the generator's default).
+
+    >>> generate_command("fig6_cr1__fem__fine")
+    'contact-filters reference generate --case fig6_cr1 --model fem --level fine'
+    >>> generate_command("fig6_cr1__fem__fine", Path("/tmp/my refs")).split("--level ")[1]
+    "fine --directory '/tmp/my refs'"
+    """
+    parts = stem.split("__")
+    args = (
+        f"--case {parts[0]} --model {parts[1]} --level {parts[2]}"
+        if len(parts) == 3
+        else f"--case {stem}"
+    )
+    if Path(directory).resolve() != REFERENCE_DIR.resolve():
+        args += f" --directory {shlex.quote(str(directory))}"
+    return f"contact-filters reference generate {args}"
+
+
 def _missing(case: str, directory: Path, hint: str | None) -> ReferenceDataError:
     if hint is None:
-        parts = case.split("__")
-        args = (
-            f"--case {parts[0]} --model {parts[1]} --level {parts[2]}"
-            if len(parts) == 3
-            else f"--case {case}"
-        )
-        hint = f"contact-filters reference generate {args}"
+        hint = generate_command(case, directory)
     return ReferenceDataError(
         f"reference case {case!r} is missing in {directory}: regenerate it with '{hint}'"
     )

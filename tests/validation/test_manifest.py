@@ -66,7 +66,8 @@ def test_a_deleted_file_is_reported_with_its_command(refcopy):
     assert not result.ok
     text = "\n".join(result.problems)
     assert f"{DELETED}: declared stored but .csv and .json missing" in text
-    assert "--case fig6_cr10 --model fem --level fine'" in text
+    # the command generates into the folder checked, not into the stored one
+    assert f"--case fig6_cr10 --model fem --level fine --directory {refcopy}'" in text
     assert "dipped_50kN__fem__coarse: declared stored but .json missing" in text
     assert "problem(s)" in result.summary()
 
@@ -114,7 +115,7 @@ def test_a_file_made_at_other_options_is_reported(refcopy):
     assert len(problems) == 1, problems
     assert problems[0].startswith("fig6_cr1__fem__coarse: made with options {")
     assert "'resolution': 8.0" in problems[0] and "'resolution': 6.0" in problems[0]
-    assert "--case fig6_cr1 --model fem --level coarse'" in problems[0]
+    assert f"--case fig6_cr1 --model fem --level coarse --directory {refcopy}'" in problems[0]
 
 
 def test_plan_selects_declared_files_only():

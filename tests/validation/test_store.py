@@ -52,12 +52,25 @@ def test_missing_case_names_the_command(tmp_path):
     """Reading a case that was never generated shall say how to generate it."""
     with pytest.raises(store.ReferenceDataError, match="reference generate --case nope"):
         store.read("nope", directory=tmp_path)
-    # a case__model__level file stem maps onto the generator's three options
-    with pytest.raises(
-        store.ReferenceDataError,
-        match="reference generate --case fig5_load_amplitude --model fem --level coarse'",
-    ):
+    # a case__model__level file stem maps onto the generator's three options, and the
+    # command generates into the folder read (not into the stored one)
+    with pytest.raises(store.ReferenceDataError) as exc:
         store.read("fig5_load_amplitude__fem__coarse", directory=tmp_path)
+    assert (
+        "reference generate --case fig5_load_amplitude --model fem --level coarse "
+        f"--directory {tmp_path}'" in str(exc.value)
+    )
+
+
+def test_generate_command_names_the_folder_unless_it_is_the_stored_one(tmp_path):
+    """The regeneration command shall name ``--directory`` exactly when the folder is not
+    the stored one (the generator's default), quoted for the shell."""
+    stem = "dipped_25kN__boussinesq__fine"
+    base = "contact-filters reference generate --case dipped_25kN --model boussinesq --level fine"
+    assert store.generate_command(stem) == base
+    assert store.generate_command(stem, store.REFERENCE_DIR / ".") == base
+    odd = tmp_path / "with space"
+    assert store.generate_command(stem, odd) == f"{base} --directory '{odd}'"
 
 
 def test_checkpoint_resumes_and_survives_a_torn_line(tmp_path):
