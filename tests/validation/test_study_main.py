@@ -3,10 +3,7 @@
 
 import importlib
 
-import numpy as np
 import pytest
-
-from validation import store
 
 #: module -> the functions that compute or write (none may run on --help)
 STUDIES = {
@@ -65,29 +62,3 @@ def test_out_file_is_refused(tmp_path, monkeypatch, capsys):
         stability.main(["--out", str(f)])
     assert exc.value.code == 2
     assert "not a folder" in capsys.readouterr().err
-
-
-def test_stability_writes_to_out(tmp_path, monkeypatch):
-    """``python -m validation.stability --out DIR`` shall write the map to DIR, a sound
-    stored table, and leave the stored map untouched."""
-    from validation import stability
-
-    stored = store.REFERENCE_DIR / f"{stability.STEM}.json"
-    before = stored.read_bytes()
-    models = list(stability.MODELS)
-    res = {
-        "cr": np.array([10.0, 1.0]),
-        "f_nd": np.array([0.1, 0.125]),
-        "trough_lost": np.array([0.0, 1.0]),
-        "patches": np.array([1.0, 2.0]),
-        "models": models,
-        "error_dB": np.full((2, len(models)), 0.5),
-        "status": np.zeros((2, len(models)), dtype=int),
-        "error_type": [[""] * len(models)] * 2,
-    }
-    monkeypatch.setattr(stability, "run", lambda **kw: res)
-    assert stability.main(["--out", str(tmp_path / "new")]) == 0
-    path = tmp_path / "new" / f"{stability.STEM}.csv"
-    assert path.exists()
-    assert store.check([stability.STEM], directory=tmp_path / "new") == []
-    assert stored.read_bytes() == before

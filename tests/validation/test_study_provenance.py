@@ -1,6 +1,6 @@
-"""The stored studies record the code that made them (validation/stability.py,
-validation/speed_accuracy.py): their sidecars carry ``sources``, so a change of that code
-makes them "outdated" (validation.store.status)."""
+"""The stored studies (validation/stability.py, validation/speed_accuracy.py): written
+where ``--out`` says, with sidecars that record the code that made them (``sources``, so a
+change of that code makes them "outdated", validation.store.status)."""
 
 import json
 
@@ -61,3 +61,16 @@ def test_sidecar_records_the_code(mod, result, own, tmp_path, monkeypatch):
     assert store.status(mod.STEM, directory=tmp_path) == "ok"
     monkeypatch.setattr(store, "source_hash", lambda patterns: "0" * 64)
     assert store.status(mod.STEM, directory=tmp_path) == "outdated"
+
+
+def test_stability_writes_to_out(tmp_path, monkeypatch):
+    """``python -m validation.stability --out DIR`` shall write the map to DIR, a sound
+    stored table, and leave the stored map untouched."""
+    stored = store.REFERENCE_DIR / f"{stability.STEM}.json"
+    before = stored.read_bytes()
+    res = _stability_result()
+    monkeypatch.setattr(stability, "run", lambda **kw: res)
+    assert stability.main(["--out", str(tmp_path / "new")]) == 0
+    assert (tmp_path / "new" / f"{stability.STEM}.csv").exists()
+    assert store.check([stability.STEM], directory=tmp_path / "new") == []
+    assert stored.read_bytes() == before
