@@ -243,7 +243,8 @@ def _option_mismatches(directory: Path, declared: Iterable[Entry]) -> list[str]:
         if store._canonical(stored) != store._canonical(wanted):
             problems.append(
                 f"{e.stem}: made with options {stored}, the case declares {wanted} for "
-                f"level {e.level}: regenerate it with '{store.generate_command(e.stem, directory)}'"
+                f"level {e.level}: regenerate it with "
+                f"'{store.generate_command(e.stem, directory)}'"
             )
     return problems
 

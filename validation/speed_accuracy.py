@@ -395,7 +395,10 @@ def store_results(
     Long layout, finite values only: one line per (row, metric) that has a value
     (``row_index``, ``metric_index``, ``value``); the rows (case, model, setting, label,
     error) and the metric names are in the sidecar's parameters. :func:`load` rebuilds
-    the table of :func:`run` (NaN where a metric does not apply)."""
+    the table of :func:`run` (NaN where a metric does not apply). The sidecar's
+    ``sources`` are the code that computes the table (the import closure of this module
+    and of every model's, :func:`validation.store.code_version`), so
+    :func:`validation.store.status` says ``"outdated"`` once that code changed."""
     metrics = list(COLUMNS[3:])
     n = len(res["labels"])
     ri, mi, val = [], [], []
@@ -429,6 +432,11 @@ def store_results(
         },
         wall_time_s=wall_time_s,
         directory=directory,
+        sources=list(
+            store.code_version(
+                ["validation.speed_accuracy", *(info(m).module for m in res["models"])]
+            )["files"]
+        ),
     )
 
 
@@ -514,10 +522,16 @@ def verdicts(res: dict) -> list[dict]:
     return out
 
 
-if __name__ == "__main__":
+def main(argv=None) -> int:
+    """``python -m validation.speed_accuracy [--out DIR]``: compute the table against the
+    stored references, write it to ``DIR`` (default the stored data folder) and print it."""
+    from ._main import output_dir, parser
+
+    p = parser("validation.speed_accuracy", __doc__, out=store.REFERENCE_DIR)
+    out = output_dir(p, p.parse_args(argv).out)
     t0 = time.perf_counter()
     res = run()
-    print(store_results(res, wall_time_s=time.perf_counter() - t0))
+    print(store_results(res, wall_time_s=time.perf_counter() - t0, directory=out))
     for i, lab in enumerate(res["labels"]):
         case = res["cases"][int(res["case_index"][i])]
         print(
@@ -529,3 +543,8 @@ if __name__ == "__main__":
     for v in verdicts(res):
         print(v)
     print("the chart is drawn by 'contact-filters report' (section: Speed against accuracy)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -43,7 +43,7 @@ import numpy as np
 
 from filters import analysis, bands, boussinesq, roughness
 from filters.errors import ContactFilterError
-from filters.models import cheapest_first, names
+from filters.models import cheapest_first, info, names
 
 from . import cases, compare, store
 
@@ -240,7 +240,10 @@ def run(
 def store_results(
     res: dict, *, directory: Path = store.REFERENCE_DIR, wall_time_s: float = 0.0
 ) -> Path:
-    """Write the map to ``stability_map.csv`` (one row per cell) with provenance."""
+    """Write the map to ``stability_map.csv`` (one row per cell) with provenance; the
+    sidecar's ``sources`` are the code that computes the map (the import closure of this
+    module and of every mapped model's, :func:`validation.store.code_version`), so
+    :func:`validation.store.status` says ``"outdated"`` once that code changed."""
     cols = {
         "curvature_ratio": res["cr"],
         "f_nd": res["f_nd"],
@@ -267,6 +270,11 @@ def store_results(
         },
         wall_time_s=wall_time_s,
         directory=directory,
+        sources=list(
+            store.code_version(
+                ["validation.stability", *(info(m).module for m in (*res["models"], REFERENCE))]
+            )["files"]
+        ),
     )
 
 
@@ -368,8 +376,19 @@ def case_maps(case_names=None, *, directory: Path = store.REFERENCE_DIR) -> list
     return out
 
 
-if __name__ == "__main__":
+def main(argv=None) -> int:
+    """``python -m validation.stability [--out DIR]``: compute the map from the stored
+    references and write it to ``DIR`` (default the stored data folder)."""
+    from ._main import output_dir, parser
+
+    p = parser("validation.stability", __doc__, out=store.REFERENCE_DIR)
+    out = output_dir(p, p.parse_args(argv).out)
     t0 = time.perf_counter()
     res = run()
-    print(store_results(res, wall_time_s=time.perf_counter() - t0))
+    print(store_results(res, wall_time_s=time.perf_counter() - t0, directory=out))
     print("the map is drawn by 'contact-filters report' (section: Stability map)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

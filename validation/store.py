@@ -40,6 +40,7 @@ import io
 import json
 import os
 import platform
+import shlex
 import subprocess
 from collections.abc import Iterable, Iterator, Mapping
 from importlib import metadata
@@ -68,6 +69,7 @@ __all__ = [
     "check",
     "Checkpoint",
     "fingerprint",
+    "generate_command",
     "ReferenceDataError",
     "CheckpointError",
 ]
@@ -473,14 +475,14 @@ def _json_default(o):
 
 
 def generate_command(stem: str, directory: Path = REFERENCE_DIR) -> str:
-    """The command that regenerates the stored file ``stem`` (``<case>__<model>__<level>``
-    or a case name) into ``directory``: ``--directory`` is named unless it is the default
-    folder, so that the command does not write into the repository's reference data.
+    """The command that generates the stored item ``stem`` into ``directory``: a
+    ``<case>__<model>__<level>`` stem as the generator's three options, and
+    ``--directory`` unless ``directory`` is the stored folder (the generator's default).
 
     >>> generate_command("fig6_cr1__fem__fine")
     'contact-filters reference generate --case fig6_cr1 --model fem --level fine'
-    >>> generate_command("fig6_cr1__fem__fine", Path("/tmp/ref")).endswith(" --directory /tmp/ref")
-    True
+    >>> generate_command("fig6_cr1__fem__fine", Path("/tmp/my refs")).split("--level ")[1]
+    "fine --directory '/tmp/my refs'"
     """
     parts = stem.split("__")
     args = (
@@ -489,7 +491,7 @@ def generate_command(stem: str, directory: Path = REFERENCE_DIR) -> str:
         else f"--case {stem}"
     )
     if Path(directory).resolve() != REFERENCE_DIR.resolve():
-        args += f" --directory {directory}"
+        args += f" --directory {shlex.quote(str(directory))}"
     return f"contact-filters reference generate {args}"
 
 

@@ -66,7 +66,7 @@ def test_a_deleted_file_is_reported_with_its_command(refcopy):
     assert not result.ok
     text = "\n".join(result.problems)
     assert f"{DELETED}: declared stored but .csv and .json missing" in text
-    # the command writes into the folder checked, not into the repository's reference data
+    # the command generates into the folder checked, not into the stored one
     assert f"--case fig6_cr10 --model fem --level fine --directory {refcopy}'" in text
     assert "dipped_50kN__fem__coarse: declared stored but .json missing" in text
     assert "problem(s)" in result.summary()
