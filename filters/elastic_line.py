@@ -765,11 +765,14 @@ def cost_per_position(
     cast-iron block wheel roughness at 50 kN, a/80 sampling; the slower question, the
     blocked force): 0.20, 0.51, 0.97 and 2.44 ms at N = 8, 12, 16 and 24 (the fit gives
     0.20, 0.51, 0.98, 2.5). Smooth profiles cost less (the dipped joint: 71 us at N = 8).
-    For time estimates of long runs (the command line's), on one core: a sweep of more
-    than :data:`SWEEP_CHUNK` positions runs on several threads and takes less (``workers``,
-    :class:`Options`); the registry's ``cost`` is the typical figure that orders the
-    models. ``options`` other than the two resolutions (window, tol, max_iter, workers)
-    are accepted and do not enter the estimate.
+    For time estimates of long runs (the command line's: a sweep over the samples of
+    ``x``), so the figure is the wall time per position: a sweep of n positions runs in
+    ceil(n / :data:`SWEEP_CHUNK`) runs on ``workers`` threads (:class:`Options`), and
+    the one-core cost is scaled by the share of the runs one thread solves (on 2 cores,
+    17610 positions, 5 runs: 3/5; measured 51.9 s, estimated 53 s). The registry's
+    ``cost`` is the typical figure that orders the models. ``options`` other than the
+    two resolutions and ``workers`` (window, tol, max_iter) are accepted and do not
+    enter the estimate.
 
     Examples
     --------
@@ -785,7 +788,9 @@ def cost_per_position(
     r = np.asarray(r, dtype=float)
     line = r if r.ndim == 1 else _lines.centre_line(scene, r, lateral)
     n = resolution_for(scene, x, line, resolution=resolution, max_resolution=max_resolution)
-    return COST_AT_N8 * (n / 8.0) ** COST_EXPONENT
+    runs = max(1, math.ceil(line.shape[0] / SWEEP_CHUNK))
+    share = math.ceil(runs / min(_threads(options.get("workers")), runs)) / runs
+    return COST_AT_N8 * (n / 8.0) ** COST_EXPONENT * share
 
 
 def _span_resolution(scene, x, r, pos, opts: Options) -> float:

@@ -295,6 +295,22 @@ def test_long_sweep_runs_on_threads_with_the_same_result(monkeypatch):
             elastic_line.equivalent_roughness(s, x, r, positions=pos, workers=bad)
 
 
+def test_cost_estimate_counts_the_threads_of_a_long_sweep():
+    """A sweep of 18090 samples is 5 runs of SWEEP_CHUNK: on 2 threads one thread solves
+    3 of them, so the wall time per position estimated is 3/5 of the one-thread figure;
+    a profile of one run is not scaled."""
+    s = Scene(load=50e3)
+    x = np.arange(18090) * s.semi_length / 80
+    r = np.zeros(x.size)
+    one = elastic_line.cost_per_position(s, x, r, workers=1)
+    two = elastic_line.cost_per_position(s, x, r, workers=2)
+    assert two == pytest.approx(one * 3 / 5, rel=1e-12)
+    short = x[:4000]
+    assert elastic_line.cost_per_position(s, short, r[:4000], workers=2) == pytest.approx(
+        elastic_line.cost_per_position(s, short, r[:4000], workers=1), rel=1e-12
+    )
+
+
 def bench_roughness(x: np.ndarray) -> np.ndarray:
     """Seeded rough profile (a few cosines from 2a to 60a, rms about 4 um)."""
     rng = np.random.default_rng(11)
