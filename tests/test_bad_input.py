@@ -109,6 +109,7 @@ _M = ["measured", "--distance-unit", "mm", "--displacement-unit", "um", "--model
 _I = ["interaction", "--case", "dipped_joint", "--duration", "0.005"]
 _T = ["table", "--model", "window", "--length", "0.1m", "--realisations", "1"]
 _OUT = ["--out", "out"]
+_GEN_HS = ["reference", "generate", "--case", "hertz_smooth"]
 
 CLI_CASES = [
     # filter: files
@@ -573,16 +574,7 @@ CLI_CASES = [
     ),
     (
         "reference-generate-into-a-file",
-        [
-            "reference",
-            "generate",
-            "--case",
-            "hertz_smooth",
-            "--model",
-            "window",
-            "--directory",
-            "afile",
-        ],
+        [*_GEN_HS, "--model", "window", "--directory", "afile"],
         "--directory 'afile'",
         2,
     ),
@@ -594,16 +586,7 @@ CLI_CASES = [
     ),
     (
         "reference-generate-unknown-model",
-        [
-            "reference",
-            "generate",
-            "--case",
-            "hertz_smooth",
-            "--model",
-            "nope",
-            "--directory",
-            "out",
-        ],
+        [*_GEN_HS, "--model", "nope", "--directory", "out"],
         "--model 'nope': unknown model",
         2,
     ),
@@ -616,18 +599,7 @@ CLI_CASES = [
     ),
     (
         "reference-generate-unknown-level",
-        [
-            "reference",
-            "generate",
-            "--case",
-            "hertz_smooth",
-            "--model",
-            "window",
-            "--level",
-            "fine",
-            "--directory",
-            "out",
-        ],
+        [*_GEN_HS, "--model", "window", "--level", "fine", "--directory", "out"],
         "--level 'fine': unknown level of the model(s) window; choose from ['default']",
         2,
     ),

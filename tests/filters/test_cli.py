@@ -499,10 +499,12 @@ def test_profile_cost_follows_the_elastic_line_resolution():
     """No profile estimate for a model without the hook (the registry's cost stands);
     the elastic line's shall grow with its N: COST_AT_N8 on a smooth rail (N = 8) and
     COST_AT_N8 3^COST_EXPONENT on the cast-iron block wheel roughness sampled at a/80,
-    where N is raised to 24 (the hook's measured figures are in its docstring)."""
+    where N is raised to 24 (the hook's measured figures are in its docstring). The
+    profile is one run of the sweep (fewer than SWEEP_CHUNK samples), so no thread
+    share enters."""
     s = Scene(load=50e3)
     a = s.semi_length
-    x = np.arange(8000) * a / 80
+    x = np.arange(4000) * a / 80
     rough = roughness.random_from_spectrum(x, spectrum="wheel_cast_iron_block", seed=1)
     assert models.profile_cost("mattress", s, x, rough) is None
     assert models.profile_cost("elastic_line", s, x, np.zeros(x.size)) == pytest.approx(
