@@ -139,9 +139,19 @@ def _git(*args: str) -> str:
     ).stdout.strip()
 
 
+#: Folder of the stored data, relative to the repository: its changes do not make the
+#: code "dirty" (a generation of several files writes them one after the other, and
+#: every file after the first was recorded as made by dirty code).
+DATA_PATHSPEC = "validation/reference"
+
+
 def _git_revision() -> str:
+    """HEAD's commit, with ``-dirty`` when a tracked file outside the stored data differs."""
     try:
-        dirty = _git("status", "--porcelain", "--untracked-files=no")
+        dirty = _git(
+            "status", "--porcelain", "--untracked-files=no", "--", ".",
+            f":(exclude){DATA_PATHSPEC}",
+        )  # fmt: skip
         return _git("rev-parse", "HEAD") + ("-dirty" if dirty else "")
     except (OSError, subprocess.SubprocessError):
         return "unknown"

@@ -292,3 +292,27 @@ def test_import_closure_follows_imports_and_stops_at_the_repository():
     assert "filters/boussinesq.py" not in files and "filters/mattress.py" not in files
     with pytest.raises(ValueError, match="not a source file"):
         store.import_closure(["numpy"])
+
+
+def test_stored_data_do_not_make_the_code_dirty(tmp_path, monkeypatch):
+    """The recorded revision shall say -dirty when a tracked code file differs from HEAD,
+    and not when only stored data (validation/reference) do: a generation of several
+    files writes them one after the other, and every file after the first was recorded
+    as made by dirty code."""
+    import subprocess
+
+    def git(*args):
+        subprocess.run(["git", *args], cwd=tmp_path, check=True, capture_output=True)
+
+    (tmp_path / "validation" / "reference").mkdir(parents=True)
+    (tmp_path / "code.py").write_text("x = 1\n")
+    (tmp_path / "validation" / "reference" / "a.csv").write_text("1\n")
+    git("init", "-q")
+    git("add", ".")
+    git("-c", "user.name=t", "-c", "user.email=t@t", "commit", "-qm", "base")
+    monkeypatch.setattr(store, "_ROOT", tmp_path)
+    head = store._git("rev-parse", "HEAD")
+    (tmp_path / "validation" / "reference" / "a.csv").write_text("2\n")
+    assert store._git_revision() == head
+    (tmp_path / "code.py").write_text("x = 2\n")
+    assert store._git_revision() == head + "-dirty"
