@@ -72,7 +72,8 @@ from __future__ import annotations
 
 import dataclasses
 import importlib
-from collections.abc import Mapping
+import time
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from types import ModuleType
 from typing import TYPE_CHECKING, Any, Literal, Protocol, runtime_checkable
@@ -96,6 +97,7 @@ __all__ = [
     "profile_cost",
     "prepare",
     "setup_seconds",
+    "timed",
     "options",
 ]
 
@@ -303,6 +305,12 @@ def cheapest_first(models) -> tuple[str, ...]:
     return tuple(sorted(models, key=lambda n: info(n).cost))
 
 
+def _hook(name: str, attr: str):
+    """The optional hook ``attr`` of model ``name``'s module (module docstring), or None;
+    an unknown name raises (:func:`info`)."""
+    return getattr(get_model(name), attr, None)
+
+
 def profile_cost(name: str, scene, x, r, *, lateral=None, options=None) -> float | None:
     """Estimated wall time per wheel position and question [s] of model ``name`` on the
     profile ``x``, ``r`` [m], from the module's ``cost_per_position`` (module
@@ -320,8 +328,7 @@ def profile_cost(name: str, scene, x, r, *, lateral=None, options=None) -> float
     >>> profile_cost("elastic_line", s, x, np.zeros(x.size))
     0.0002
     """
-    info(name)
-    hook = getattr(get_model(name), "cost_per_position", None)
+    hook = _hook(name, "cost_per_position")
     if hook is None:
         return None
     return float(hook(scene, x, r, lateral=lateral, **dict(options or {})))
@@ -339,11 +346,8 @@ def prepare(name: str, scene, options: Mapping[str, Any] | None = None) -> float
     >>> prepare("window", Scene(load=50e3))
     0.0
     """
-    info(name)
-    hook = getattr(get_model(name), "prepare", None)
-    if hook is None:
-        return 0.0
-    return float(hook(scene, **dict(options or {})))
+    hook = _hook(name, "prepare")
+    return 0.0 if hook is None else float(hook(scene, **dict(options or {})))
 
 
 def setup_seconds(name: str) -> float:
@@ -356,9 +360,25 @@ def setup_seconds(name: str) -> float:
     >>> setup_seconds("mattress")
     0.0
     """
-    info(name)
-    hook = getattr(get_model(name), "setup_seconds", None)
+    hook = _hook(name, "setup_seconds")
     return 0.0 if hook is None else float(hook())
+
+
+def timed(name: str, call: Callable[..., Any], *args, **kwargs) -> tuple[Any, float, float]:
+    """Run ``call(*args, **kwargs)`` and time it as a cost of model ``name``: (its value,
+    its wall time less the set-up the model did during it [s], that set-up [s]
+    (:func:`setup_seconds`)).
+
+    Examples
+    --------
+    >>> value, seconds, setup = timed("window", sum, [2, 2])
+    >>> value, seconds >= 0.0, setup
+    (4, True, 0.0)
+    """
+    t0, s0 = time.perf_counter(), setup_seconds(name)
+    value = call(*args, **kwargs)
+    setup = setup_seconds(name) - s0
+    return value, time.perf_counter() - t0 - setup, setup
 
 
 def options(name: str, values: Mapping[str, Any] | None = None) -> Any:

@@ -61,7 +61,7 @@ from pathlib import Path
 import numpy as np
 
 from filters import analysis, bands, roughness
-from filters.models import get_model, info, names, prepare, setup_seconds
+from filters.models import get_model, info, names, prepare, timed
 from filters.scene import Scene
 
 from . import store
@@ -847,11 +847,10 @@ def generate(
                     break
                 try:
                     if computes:
-                        t0, s0 = time.perf_counter(), setup_seconds(model)
-                        row = c.compute(model, options, todo[i])
-                        grown = setup_seconds(model) - s0  # set-up a point had to extend
+                        # the wall time less the set-up a point had to extend
+                        row, wall, grown = timed(model, c.compute, model, options, todo[i])
                         setup_s += grown
-                        row["wall_time_s"] = time.perf_counter() - t0 - grown
+                        row["wall_time_s"] = wall
                         if group.rank == 0:
                             cp.record(todo[i], row)
                 except Exception as exc:

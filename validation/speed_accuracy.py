@@ -50,7 +50,7 @@ import numpy as np
 
 from filters import analysis, roughness
 from filters.errors import ContactFilterError
-from filters.models import get_model, info, names, prepare, setup_seconds
+from filters.models import get_model, info, names, prepare, timed
 
 from . import cases, compare, store
 
@@ -189,10 +189,11 @@ def _cosine(case: str, model: str, n: int, options: dict, ref) -> dict:
             samples_per_contact=n,
             samples_per_wavelength=max(8, n // 5),
         )
-        t0, s0 = time.perf_counter(), setup_seconds(model)
-        q = mod.equivalent_roughness(s, x, r, positions=[0.0, lam / 2], **options)
+        q, dt, _ = timed(
+            model, mod.equivalent_roughness, s, x, r, positions=[0.0, lam / 2], **options
+        )
         if i > 0:
-            t += time.perf_counter() - t0 - (setup_seconds(model) - s0)
+            t += dt
             crest[i - 1], trough[i - 1], amp[i - 1] = q[0], q[1], a
     cols = {"f_nd": f, "q_crest_m": crest, "q_trough_m": trough, "H": (crest - trough) / (2 * amp)}
     cols["amplitude_m"] = amp
@@ -235,9 +236,8 @@ def _profile(case: str, model: str, n: int, options: dict, ref) -> dict:
     mod = get_model(model)
     prepare(model, s, options)
     mod.equivalent_roughness(s, x, r, positions=ref.points[:1], **options)  # warm caches
-    t0, s0 = time.perf_counter(), setup_seconds(model)
-    q = np.asarray(mod.equivalent_roughness(s, x, r, positions=ref.points, **options))
-    t = time.perf_counter() - t0 - (setup_seconds(model) - s0)
+    q, t, _ = timed(model, mod.equivalent_roughness, s, x, r, positions=ref.points, **options)
+    q = np.asarray(q)
     cols = {"x_c_m": ref.points, "r_m": ref.columns["r_m"], "q_m": q}
     _, lm = compare._profile_levels(case, cols)
     err = lm - ref.levels if lm.size == ref.levels.size else np.empty(0)
@@ -260,10 +260,9 @@ def _amplitude(case: str, model: str, n: int, options: dict, ref) -> dict:
     t = 0.0
     for i, amp in enumerate(np.concatenate([ref.points[:1], ref.points])):
         x, r = analysis.cosine_profile(s, wavelength=lam, amplitude=amp, samples_per_contact=n)
-        t0, s0 = time.perf_counter(), setup_seconds(model)
-        f = mod.blocked_force(s, x, r, positions=[0.0, lam / 2], **options)
+        f, dt, _ = timed(model, mod.blocked_force, s, x, r, positions=[0.0, lam / 2], **options)
         if i > 0:
-            t += time.perf_counter() - t0 - (setup_seconds(model) - s0)
+            t += dt
             j = i - 1
             err += [f[0] / ref.columns["F_crest_N"][j] - 1, f[1] / ref.columns["F_trough_N"][j] - 1]
     return {
