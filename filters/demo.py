@@ -15,7 +15,6 @@ Writes CSV tables (units in the column names); the ``demo`` command of the appli
 
 from __future__ import annotations
 
-import os
 import sys
 from collections.abc import Sequence
 from concurrent.futures import ThreadPoolExecutor
@@ -24,19 +23,13 @@ from pathlib import Path
 import numpy as np
 
 from . import analysis, roughness
+from ._cores import available_cores
 from ._io import scene_comment as _scene_comment
 from ._io import write_csv as _write_csv
 from .models import prepare
 from .scene import Scene
 
 __all__ = ["write_tables"]
-
-
-def _cores() -> int:
-    try:
-        return len(os.sched_getaffinity(0))
-    except AttributeError:  # not on Linux
-        return os.cpu_count() or 1
 
 
 def _bar(total: int, desc: str):
@@ -169,7 +162,7 @@ def write_tables(out: Path, *, models: Sequence[str], scene: Scene | None = None
 
             # the realisations are independent: solved side by side (the compiled sweeps
             # release the GIL; the elastic line takes most of the demo's time here)
-            with ThreadPoolExecutor(max_workers=_cores()) as pool:
+            with ThreadPoolExecutor(max_workers=available_cores()) as pool:
                 runs = list(pool.map(one, rough))
             centres = runs[0].band_centres
             per_model[m] = [run.filter_effect for run in runs]

@@ -122,7 +122,6 @@ from __future__ import annotations
 
 import functools
 import math
-import os
 import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
@@ -134,6 +133,7 @@ from . import _elastic_line_kernels as _k
 from . import _lines
 from . import _validate as v
 from ._calls import same_call_as
+from ._cores import available_cores
 from ._spectrum import shortest_wavelength
 from .errors import ContactEdgeError, ConvergenceError
 from .scene import Scene
@@ -803,12 +803,7 @@ def _span_resolution(scene, x, r, pos, opts: Options) -> float:
 
 
 def _threads(workers: int | None) -> int:
-    if workers is not None:
-        return workers
-    try:
-        return len(os.sched_getaffinity(0))
-    except AttributeError:  # not on Linux
-        return os.cpu_count() or 1
+    return available_cores() if workers is None else workers
 
 
 def _sweep(r, dx, centres, half, load_mode, scene, geo, opts: Options):
