@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import os
 
+from filters import _validate as v
 from filters.errors import ResolutionError
 
 __all__ = ["factor_memory_mb", "available_memory_mb", "check_factor_memory", "SKIP_VARIABLE"]
@@ -37,13 +38,15 @@ SKIP_VARIABLE = "CONTACT_FILTERS_FEM_MEMORY_CHECK"
 
 
 def factor_memory_mb(dofs: int) -> float:
-    """Estimated LU factor memory [MB] of an elastic block of ``dofs`` DOFs (module law).
+    """Estimated LU factor memory [MB] of an elastic block of ``dofs`` DOFs (an integer
+    >= 1; module law). TypeError or ValueError otherwise.
 
     Examples
     --------
     >>> round(factor_memory_mb(301224))  # the finer dipped mesh at 100 kN took 6951 MB
     6874
     """
+    dofs = v.integer("dofs", dofs, 1)
     return REFERENCE_MB * (dofs / REFERENCE_DOFS) ** EXPONENT
 
 
@@ -78,9 +81,12 @@ def check_factor_memory(dofs: int, *, hint: str = "", comm=None) -> None:
 
     Raises
     ------
+    TypeError, ValueError
+        ``dofs`` is not an integer >= 1.
     ResolutionError
         Naming the DOFs, the estimate and the memory available.
     """
+    need = factor_memory_mb(dofs)  # checks dofs
     if os.environ.get(SKIP_VARIABLE, "1").strip() == "0":
         return
     mine = available_memory_mb()
@@ -95,7 +101,6 @@ def check_factor_memory(dofs: int, *, hint: str = "", comm=None) -> None:
         return
     else:
         available = mine
-    need = factor_memory_mb(dofs)
     if need > available:
         raise ResolutionError(
             f"mesh too fine for this machine's memory: {dofs} DOFs need about "

@@ -61,6 +61,10 @@ def test_guard_refuses_a_mesh_beyond_the_memory(monkeypatch):
     memory.check_factor_memory(60000)
     monkeypatch.setenv(memory.SKIP_VARIABLE, "0")
     memory.check_factor_memory(1686471)
+    with pytest.raises(ValueError, match="dofs must be >= 1"):
+        memory.check_factor_memory(0)
+    with pytest.raises(TypeError, match="dofs must be an integer"):
+        memory.factor_memory_mb(1.5e5)
 
 
 def test_fem_model_checks_its_mesh_before_factorising(monkeypatch):
